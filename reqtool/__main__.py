@@ -1,0 +1,7 @@
+"""``python -m reqtool``."""
+
+import sys
+
+from reqtool.cli.main import main
+
+sys.exit(main())

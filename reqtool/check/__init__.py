@@ -1,0 +1,1 @@
+"""Check stage: physics-aware consistency rules over loaded requirement documents."""

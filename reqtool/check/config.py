@@ -1,0 +1,137 @@
+"""Project configuration: ``reqtool.toml``, or ``[tool.reqtool]`` in ``pyproject.toml``.
+
+```toml
+paths = ["requirements"]          # what `reqtool check` checks when given no path
+exclude = ["requirements/old/*"]  # glob patterns, relative to the project root
+required = ["vector_angle", "slew_rate", "bandwidth"]   # for missing-parameter
+slew_rate_tolerance = 0.05        # bandwidth/duty-cycle excess that is only a warning
+
+[rules]                           # re-level or switch off any rule
+missing-parameter = "off"
+bandwidth-exceeds-slew-rate = "warning"
+```
+"""
+
+from __future__ import annotations
+
+import re
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from reqtool.check.rules import RULES
+from reqtool.load.diagnostics import Position, Severity, SourceError
+from reqtool.load.model import KIND_NAMES
+
+PAPER_PARAMETERS = (
+    "vector_angle", "slew_rate", "bandwidth", "duty_cycle", "operating_time",
+    "steady_state_error", "overshoot", "stability_margin",
+)
+
+Level = Literal["off", "info", "warning", "error"]
+
+
+class _ConfigFile(BaseModel):
+    model_config = ConfigDict(extra="forbid", populate_by_name=True)
+
+    paths: list[str] = Field(default_factory=lambda: ["requirements"])
+    exclude: list[str] = Field(default_factory=list)
+    required: list[str] = Field(default_factory=lambda: list(PAPER_PARAMETERS))
+    slew_rate_tolerance: float = Field(0.05, ge=0, allow_inf_nan=False)
+    rules: dict[str, Level] = Field(default_factory=dict)
+    analyses: list[str] = Field(default_factory=lambda: ["analyses"])
+    output: str = "out"
+
+
+@dataclass(frozen=True, slots=True)
+class CheckConfig:
+    """The settings in force for one run, with the file they came from."""
+
+    root: Path
+    file: str | None = None
+    paths: tuple[str, ...] = ("requirements",)
+    exclude: tuple[str, ...] = ()
+    required: tuple[str, ...] = PAPER_PARAMETERS
+    slew_rate_tolerance: float = 0.05
+    levels: dict[str, Severity | None] = field(default_factory=dict)
+    analyses: tuple[str, ...] = ("analyses",)
+    output: str = "out"
+
+    def severity(self, rule: str, default: Severity) -> Severity | None:
+        """The severity of ``rule`` here, or None when it is switched off."""
+        return self.levels.get(rule, default)
+
+
+def find_config(start: Path) -> Path | None:
+    """The nearest ``reqtool.toml``, or ``pyproject.toml`` with ``[tool.reqtool]``."""
+    here = start.resolve()
+    for folder in (here, *here.parents):
+        candidate = folder / "reqtool.toml"
+        if candidate.is_file():
+            return candidate
+        pyproject = folder / "pyproject.toml"
+        if pyproject.is_file() and re.search(r"^\[tool\.reqtool[\].]", _read(pyproject), re.M):
+            return pyproject
+    return None
+
+
+def _read(path: Path) -> str:
+    try:
+        return path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SourceError(str(path), f"cannot read config: {exc}") from None
+
+
+def _key_position(text: str, key: str) -> Position | None:
+    pattern = re.compile(rf"^\s*['\"]?{re.escape(key)}['\"]?\s*=", re.M)
+    match = pattern.search(text)
+    if match is None:
+        return None
+    line = text.count("\n", 0, match.start()) + 1
+    column = match.start() - (text.rfind("\n", 0, match.start()) + 1) + 1
+    while column <= len(text) and text[match.start() + column - 1:][:1].isspace():
+        column += 1
+    return Position(line, column)
+
+
+def load_config(path: Path | None, root: Path | None = None) -> CheckConfig:
+    """Read the config at ``path`` (None: defaults rooted at ``root`` or the cwd)."""
+    if path is None:
+        return CheckConfig(root=(root or Path.cwd()).resolve())
+    shown = str(path)
+    text = _read(path)
+    try:
+        data: Any = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        found = re.search(r"line (\d+), column (\d+)", str(exc))
+        position = Position(int(found[1]), int(found[2])) if found else None
+        raise SourceError(shown, f"invalid TOML: {str(exc).split(' (at')[0]}",
+                          position) from None
+    if path.name == "pyproject.toml":
+        data = data.get("tool", {}).get("reqtool", {})
+    try:
+        parsed = _ConfigFile.model_validate(data)
+    except ValidationError as exc:
+        error = exc.errors()[0]
+        key = str(error["loc"][-1]) if error["loc"] else ""
+        raise SourceError(shown, f"{'.'.join(map(str, error['loc']))}: {error['msg']}",
+                          _key_position(text, key)) from None
+    for rule in parsed.rules:
+        if rule not in RULES:
+            raise SourceError(shown, f"unknown rule '{rule}' in [rules]; `reqtool rules` "
+                              "lists them", _key_position(text, rule))
+    for kind in parsed.required:
+        if kind not in KIND_NAMES:
+            raise SourceError(shown, f"unknown requirement kind '{kind}' in required; use "
+                              f"one of: {', '.join(KIND_NAMES)}", _key_position(text, "required"))
+    levels = {name: None if level == "off" else Severity.parse(level)
+              for name, level in parsed.rules.items()}
+    return CheckConfig(
+        root=path.parent.resolve(), file=shown, paths=tuple(parsed.paths),
+        exclude=tuple(parsed.exclude), required=tuple(parsed.required),
+        slew_rate_tolerance=parsed.slew_rate_tolerance, levels=levels,
+        analyses=tuple(parsed.analyses), output=parsed.output,
+    )

@@ -1,0 +1,103 @@
+"""The catalogue of check rules: stable names, default severities and their documentation."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from reqtool.load.diagnostics import Severity
+
+
+@dataclass(frozen=True, slots=True)
+class Rule:
+    """A rule as ``reqtool rules`` lists it and as SARIF describes it."""
+
+    name: str
+    severity: Severity
+    summary: str
+    doc: str
+
+
+_RULES = (
+    Rule("bandwidth-without-amplitude", Severity.ERROR,
+         "A bandwidth is stated without the amplitude at which it holds.",
+         "A bandwidth B_w means nothing without the vector angle at which it is measured: "
+         "at a fixed slew rate ω_SR the reachable frequency falls as 1/β (Eq. 3). The finding "
+         "gives the slew rate the bandwidth would need at β_max (Eq. 2) and the largest "
+         "amplitude reachable at that bandwidth with the document's ω_SR (Eq. 3); state the "
+         "amplitude with `amplitude:`. Example: Ariane 5 SRB, 10 Hz with ±5° and 15 °/s."),
+    Rule("bandwidth-exceeds-slew-rate", Severity.ERROR,
+         "A bandwidth at its amplitude needs more slew rate than the document gives.",
+         "A sinusoid of amplitude A at B_w needs a slew rate of 2π·B_w·A (Eq. 2). If that "
+         "exceeds the document's ω_SR the two requirements contradict each other. An excess "
+         "within the relative tolerance `slew_rate_tolerance` (default 5 %) is a warning "
+         "(the figures are often rounded), beyond it an error."),
+    Rule("amplitude-exceeds-vector-angle", Severity.ERROR,
+         "A bandwidth amplitude is larger than the vector angle capability β_max.",
+         "The working envelope is capped by β_max; a bandwidth stated at a larger amplitude "
+         "can never be tested. Lower the amplitude or raise β_max."),
+    Rule("duty-cycle-exceeds-slew-rate", Severity.ERROR,
+         "A duty-cycle point needs more slew rate than the document gives.",
+         "Each duty-cycle point (±A at f for a duration) needs 2π·f·A of slew rate (Eq. 2). "
+         "Beyond ω_SR the actuator cannot perform it; within `slew_rate_tolerance` this is a "
+         "warning, beyond it an error."),
+    Rule("duty-cycle-exceeds-vector-angle", Severity.ERROR,
+         "A duty-cycle amplitude is larger than β_max.",
+         "A duty-cycle point outside the working envelope's angle cap cannot be performed."),
+    Rule("duty-cycle-exceeds-operating-time", Severity.WARNING,
+         "A duty-cycle point lasts longer than the operating time.",
+         "A duty cycle is performed within the operating time T_op; a longer one is either a "
+         "qualification test beyond flight use (say so in the text) or a contradiction."),
+    Rule("acceleration-insufficient", Severity.ERROR,
+         "The acceleration capability is below what the other requirements imply.",
+         "Following A·sin(2π f t) needs a peak angular acceleration of A·(2π f)² (the second "
+         "derivative of Eq. 1). The highest such demand among the bandwidth points (with "
+         "amplitude), the duty-cycle points and the design point (ω_SR²/β_max) must not "
+         "exceed the stated acceleration capability."),
+    Rule("missing-parameter", Severity.WARNING,
+         "The document lacks a parameter of the paper's list.",
+         "A TVC actuation specification states β_max, ω_SR, B_w with amplitude, the duty "
+         "cycle, the operating time, the steady-state error, the overshoot and stability "
+         "(paper, Section 2). The required set is configurable with `required` in the "
+         "project config."),
+    Rule("conflicting-requirements", Severity.ERROR,
+         "Two limits on the same quantity cannot both hold.",
+         "A `min` above a `max` of the same kind of requirement in one document, in one "
+         "requirement or across two, leaves no value that satisfies both."),
+    Rule("unit-mismatch", Severity.ERROR,
+         "A quantity has the wrong dimension for its field, or no unit.",
+         "Every quantity is a number with a unit, of the field's dimension: an angle for "
+         "`max` of a vector_angle, a rate for a slew rate, a frequency (Hz, or angular "
+         "frequency in rad/s) for a bandwidth, and so on."),
+    Rule("invalid-value", Severity.ERROR,
+         "A value that cannot be used: malformed, negative, zero, NaN or infinite.",
+         "Quantities must parse ('5 deg', not 'five deg'), use known units, be finite and, "
+         "where physics requires it, positive; ids must be strings; kinds must be known."),
+    Rule("missing-field", Severity.ERROR,
+         "A requirement lacks a field its kind needs.",
+         "Each kind has required fields, e.g. `min` for a bandwidth and `amplitude` and "
+         "`frequency` for a duty cycle; see `reqtool schema`."),
+    Rule("unknown-field", Severity.ERROR,
+         "A field that the format does not know (a typo?).",
+         "Unknown fields are reported rather than silently dropped, so that `amplitud: 1 deg` "
+         "cannot hide a missing amplitude. The finding suggests the closest known field."),
+    Rule("duplicate-id", Severity.ERROR,
+         "Two requirements share an id.",
+         "Ids are unique across the whole project (every document under the checked paths)."),
+    Rule("unknown-link", Severity.ERROR,
+         "A `derived_from` link names no requirement of the project.",
+         "Parents may live in other documents of the project; the finding suggests the "
+         "closest existing id."),
+    Rule("derivation-cycle", Severity.ERROR,
+         "Requirements derive from each other in a circle.",
+         "`derived_from` links form a hierarchy; a cycle (A from B, B from A) has no root."),
+    Rule("design-point", Severity.INFO,
+         "The document's design point D_P (Eq. 4).",
+         "D_P = ω_SR / (2π β_max) is the corner of the working envelope: the highest "
+         "frequency at full deflection. It makes TVC systems comparable (paper, Table 1)."),
+    Rule("bandwidth-reach", Severity.INFO,
+         "The largest amplitude reachable at a stated bandwidth (Eq. 3).",
+         "For each bandwidth, β = ω_SR / (2π B_w) is the largest amplitude the document's "
+         "slew rate allows at that frequency."),
+)
+
+RULES: dict[str, Rule] = {rule.name: rule for rule in _RULES}

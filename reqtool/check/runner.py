@@ -1,0 +1,138 @@
+"""``check_paths``: the Python API behind ``reqtool check``."""
+
+from __future__ import annotations
+
+import fnmatch
+import os
+from collections import Counter
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from reqtool.check.config import CheckConfig, find_config, load_config
+from reqtool.check.envelope_rules import DocumentSummary, check_document
+from reqtool.check.project_rules import check_project
+from reqtool.load.diagnostics import Finding, Severity, SourceError
+from reqtool.load.documents import LoadedDocument, load_document
+
+SUFFIXES = (".yaml", ".yml")
+
+
+@dataclass(slots=True)
+class CheckResult:
+    """Everything one check run found, in a stable order."""
+
+    config: CheckConfig
+    files: list[str] = field(default_factory=list)
+    documents: list[DocumentSummary] = field(default_factory=list)
+    loaded: list[LoadedDocument] = field(default_factory=list)
+    findings: list[Finding] = field(default_factory=list)
+    errors: list[SourceError] = field(default_factory=list)
+
+    def count(self) -> Counter[Severity]:
+        return Counter(f.severity for f in self.findings)
+
+    @property
+    def exit_status(self) -> int:
+        """2 if a file could not be read, 1 if any finding is an error, else 0."""
+        if self.errors:
+            return 2
+        return 1 if any(f.severity is Severity.ERROR for f in self.findings) else 0
+
+
+def display_path(path: Path) -> str:
+    """A path as the user should see it: relative to the working directory when inside it."""
+    try:
+        return os.path.relpath(path)
+    except ValueError:  # another drive on Windows
+        return str(path)
+
+
+def discover(paths: Sequence[str | Path], config: CheckConfig) -> tuple[list[Path],
+                                                                        list[SourceError]]:
+    """The requirement documents under ``paths`` (files as given, folders recursively)."""
+    found: list[Path] = []
+    errors: list[SourceError] = []
+    for raw in paths:
+        path = Path(raw)
+        if not path.is_absolute() and not path.exists():
+            rooted = config.root / path
+            path = rooted if rooted.exists() else path
+        if path.is_file():
+            found.append(path)
+        elif path.is_dir():
+            inside = sorted(p for p in path.rglob("*") if p.suffix in SUFFIXES and p.is_file()
+                            and not _excluded(p, config))
+            if not inside:
+                errors.append(SourceError(str(raw), "no requirement documents (*.yaml, *.yml) "
+                                          "in this folder"))
+            found.extend(inside)
+        else:
+            errors.append(SourceError(str(raw), "no such file or folder"))
+    unique = list(dict.fromkeys(p.resolve() for p in found))
+    return unique, errors
+
+
+def _excluded(path: Path, config: CheckConfig) -> bool:
+    if not config.exclude:
+        return False
+    try:
+        relative = path.resolve().relative_to(config.root).as_posix()
+    except ValueError:
+        relative = path.as_posix()
+    return any(fnmatch.fnmatch(relative, pattern) for pattern in config.exclude)
+
+
+def resolve_config(paths: Sequence[str | Path] | None, config_file: str | Path | None
+                   ) -> CheckConfig:
+    """The config named, or the nearest one above the first path (or the cwd)."""
+    if config_file is not None:
+        return load_config(Path(config_file))
+    start = Path(paths[0]) if paths else Path.cwd()
+    start = start if start.is_dir() else start.parent
+    return load_config(find_config(start if start.exists() else Path.cwd()))
+
+
+def check_paths(paths: Sequence[str | Path] | None = None, *,
+                config: CheckConfig | None = None,
+                config_file: str | Path | None = None) -> CheckResult:
+    """Check the documents under ``paths`` (default: the config's ``paths``).
+
+    Unreadable files become ``errors`` (and exit status 2); everything else becomes
+    ``findings``. Nothing is printed: render the result with a writer of ``reqtool.report``.
+    """
+    config = config or resolve_config(paths, config_file)
+    targets: Sequence[str | Path] = paths if paths else [config.root / p for p in config.paths]
+    files, errors = discover(targets, config)
+    result = CheckResult(config, errors=errors)
+    for path in files:
+        shown = display_path(path)
+        result.files.append(shown)
+        try:
+            doc = load_document(path, shown)
+        except SourceError as exc:
+            result.errors.append(exc)
+            continue
+        result.loaded.append(doc)
+    per_file: dict[str, list[Finding]] = {}
+    for doc in result.loaded:
+        summary, findings = check_document(doc, config)
+        result.documents.append(summary)
+        kept = []
+        for finding in doc.findings:
+            level = config.severity(finding.rule, finding.severity)
+            if level is not None:
+                finding.severity = level
+                kept.append(finding)
+        per_file[doc.file] = kept + findings
+    for finding in check_project(result.loaded, config):
+        per_file.setdefault(finding.file, []).append(finding)
+    for doc in result.loaded:
+        result.findings.extend(sorted(per_file.get(doc.file, []), key=_order))
+    return result
+
+
+def _order(finding: Finding) -> tuple[bool, int, int]:
+    if finding.position is None:
+        return (True, 0, 0)
+    return (False, finding.position.line, finding.position.column)

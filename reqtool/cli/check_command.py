@@ -1,0 +1,57 @@
+"""``reqtool check``: lint requirement documents against the working envelope."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from typing import Any
+
+FORMATS = ("text", "json", "sarif", "junit")
+
+
+def register(subparsers: Any) -> None:
+    parser = subparsers.add_parser(
+        "check", help="check requirement documents for consistency (Eqs. 1-4)",
+        description="Check requirement documents: format, units, and the working-envelope "
+                    "consistency rules. Exit 0: no errors; 1: error findings; 2: a file "
+                    "could not be read or bad usage.")
+    parser.add_argument("paths", nargs="*", metavar="PATH",
+                        help="documents or folders (default: the config's `paths`, "
+                             "i.e. requirements/)")
+    parser.add_argument("--format", choices=FORMATS, default="text",
+                        help="output format (default: text)")
+    parser.add_argument("-o", "--output", metavar="FILE",
+                        help="write the report to FILE (atomically) instead of stdout")
+    parser.add_argument("--config", metavar="FILE",
+                        help="reqtool.toml or pyproject.toml to use (default: the nearest)")
+    parser.add_argument("--color", choices=("auto", "always", "never"), default="auto",
+                        help="colour text output (default: auto, on a terminal)")
+    parser.add_argument("-q", "--quiet", action="store_true",
+                        help="text output: hide info findings")
+    parser.set_defaults(run=run)
+
+
+def use_colour(choice: str, stream: Any) -> bool:
+    if choice != "auto":
+        return choice == "always"
+    if os.environ.get("NO_COLOR"):
+        return False
+    return bool(getattr(stream, "isatty", lambda: False)())
+
+
+def run(args: argparse.Namespace) -> int:
+    from reqtool.check.runner import check_paths
+    from reqtool.report.atomic import write_atomic
+    from reqtool.report.findings import writer
+
+    result = check_paths(args.paths or None, config_file=args.config)
+    for error in result.errors:
+        print(str(error), file=sys.stderr)
+    colour = args.output is None and use_colour(args.color, sys.stdout)
+    text = writer(args.format)(result, colour=colour, show_info=not args.quiet)
+    if args.output:
+        write_atomic(args.output, text)
+    else:
+        sys.stdout.write(text)
+    return result.exit_status

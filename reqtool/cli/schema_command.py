@@ -1,0 +1,27 @@
+"""``reqtool schema``: the JSON Schema of the requirement document format."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Any
+
+
+def register(subparsers: Any) -> None:
+    parser = subparsers.add_parser(
+        "schema", help="print the JSON Schema of requirement documents (for editors)")
+    parser.add_argument("-o", "--output", metavar="FILE", help="write to FILE atomically")
+    parser.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from reqtool.load.schema import document_schema
+    from reqtool.report.atomic import write_atomic
+
+    text = json.dumps(document_schema(), indent=2, ensure_ascii=False) + "\n"
+    if args.output:
+        write_atomic(args.output, text)
+    else:
+        sys.stdout.write(text)
+    return 0

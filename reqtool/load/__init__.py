@@ -1,0 +1,1 @@
+"""Load stage: read requirement documents safely, with source positions, into typed models."""

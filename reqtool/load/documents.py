@@ -1,0 +1,190 @@
+"""Reading requirement documents: YAML -> validated models, schema defects -> findings.
+
+A document whose YAML cannot be parsed raises ``SourceError`` (exit 2). A document that
+parses but breaks the format yields findings (``unknown-field``, ``unit-mismatch``,
+``missing-field``, ``invalid-value``) with the file, line and column of the offending key;
+its valid requirements are still checked.
+"""
+
+from __future__ import annotations
+
+import difflib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from pydantic import TypeAdapter, ValidationError
+
+from reqtool.load.diagnostics import Finding, Position, Severity
+from reqtool.load.model import (
+    KIND_NAMES,
+    REQUIREMENT_CLASSES,
+    AnyRequirement,
+    DocumentHeader,
+    Requirement,
+)
+from reqtool.load.yaml_reader import LoadedYaml, PathKey, read_yaml
+
+_REQUIREMENT_ADAPTER: TypeAdapter[AnyRequirement] = TypeAdapter(Requirement)
+_FIELDS_BY_KIND = {
+    kind: tuple(cls.model_fields) for kind, cls in zip(KIND_NAMES, REQUIREMENT_CLASSES, strict=True)
+}
+_HEADER_FIELDS = (*DocumentHeader.model_fields, "requirements")
+
+_RULE_BY_ERROR = {
+    "unit_mismatch": "unit-mismatch",
+    "missing_unit": "unit-mismatch",
+    "extra_forbidden": "unknown-field",
+    "missing": "missing-field",
+    "union_tag_not_found": "missing-field",
+}
+
+
+@dataclass(slots=True)
+class Entry:
+    """One valid requirement and where it is written."""
+
+    requirement: AnyRequirement
+    index: int
+    position: Position
+    source: LoadedYaml
+
+    def field_position(self, *path: str | int) -> Position:
+        return self.source.position(("requirements", self.index, *path)) or self.position
+
+
+@dataclass(slots=True)
+class DeclaredId:
+    """An id as written, even on a requirement that failed validation."""
+
+    id: str
+    file: str
+    position: Position
+    parents: tuple[tuple[str, Position], ...] = ()
+
+
+@dataclass(slots=True)
+class LoadedDocument:
+    """A parsed requirement document: valid entries plus the findings of loading it."""
+
+    file: str
+    title: str | None
+    source: str | None
+    entries: list[Entry] = field(default_factory=list)
+    ids: list[DeclaredId] = field(default_factory=list)
+    findings: list[Finding] = field(default_factory=list)
+
+
+def load_document(path: Path | str, display: str | None = None) -> LoadedDocument:
+    """Read and validate one requirement document (raises ``SourceError`` if unparsable)."""
+    return build_document(read_yaml(path, display=display))
+
+
+def build_document(loaded: LoadedYaml) -> LoadedDocument:
+    """Validate parsed YAML as a requirement document."""
+    name = loaded.file
+    data = loaded.data
+    root = loaded.position(()) or Position(1, 1)
+    if not isinstance(data, dict):
+        doc = LoadedDocument(name, None, None)
+        what = "empty" if data is None else f"a {type(data).__name__}, not a mapping"
+        doc.findings.append(Finding(
+            "invalid-value", Severity.ERROR, name,
+            f"the file is {what}; a requirement document is a mapping with "
+            "'document:' and 'requirements:'", position=root))
+        return doc
+    header = {k: v for k, v in data.items() if k != "requirements"}
+    doc = LoadedDocument(name, _text(data.get("document")), _text(data.get("source")))
+    try:
+        DocumentHeader.model_validate(header)
+    except ValidationError as exc:
+        for error in exc.errors():
+            doc.findings.append(_finding(error, (), loaded, None, _HEADER_FIELDS, ()))
+    items = data.get("requirements")
+    if items is None:
+        doc.findings.append(Finding(
+            "missing-field", Severity.ERROR, name,
+            "no 'requirements:' list; add the document's requirements under it",
+            position=root))
+        return doc
+    if not isinstance(items, list):
+        doc.findings.append(Finding(
+            "invalid-value", Severity.ERROR, name,
+            "'requirements' must be a list of requirements ('- id: ...' items)",
+            position=loaded.position(("requirements",))))
+        return doc
+    for index, raw in enumerate(items):
+        _load_requirement(doc, loaded, index, raw)
+    return doc
+
+
+def _text(value: Any) -> str | None:
+    return value if isinstance(value, str) else None
+
+
+def _load_requirement(doc: LoadedDocument, loaded: LoadedYaml, index: int, raw: Any) -> None:
+    base: PathKey = ("requirements", index)
+    position = loaded.position(base) or Position(1, 1)
+    if not isinstance(raw, dict):
+        doc.findings.append(Finding(
+            "invalid-value", Severity.ERROR, doc.file,
+            "each requirement is a mapping starting with '- id: ...'", position=position))
+        return
+    req_id = raw.get("id") if isinstance(raw.get("id"), str) else None
+    if req_id is not None:
+        parents = raw.get("derived_from")
+        links: tuple[tuple[str, Position], ...] = ()
+        if isinstance(parents, list):
+            links = tuple(
+                (p, loaded.position((*base, "derived_from", i)) or position)
+                for i, p in enumerate(parents) if isinstance(p, str)
+            )
+        doc.ids.append(DeclaredId(req_id, doc.file,
+                                  loaded.position((*base, "id")) or position, links))
+    try:
+        requirement = _REQUIREMENT_ADAPTER.validate_python(raw)
+    except ValidationError as exc:
+        kind = raw.get("kind")
+        fields = _FIELDS_BY_KIND.get(kind, ()) if isinstance(kind, str) else ()
+        for error in exc.errors():
+            loc = error["loc"]
+            if loc and isinstance(kind, str) and loc[0] == kind:
+                loc = loc[1:]
+            doc.findings.append(_finding(error, base, loaded, req_id, fields, loc))
+        return
+    doc.entries.append(Entry(requirement, index, position, loaded))
+
+
+def _finding(error: Any, base: PathKey, loaded: LoadedYaml, req_id: str | None,
+             fields: tuple[str, ...], loc: tuple[Any, ...] | None = None) -> Finding:
+    kind = error["type"]
+    loc = tuple(error["loc"]) if loc is None else tuple(loc)
+    rule = _RULE_BY_ERROR.get(kind, "invalid-value")
+    where = ".".join(str(part) for part in loc)
+    position = loaded.position((*base, *loc)) or loaded.position(base) or Position(1, 1)
+    message = error["msg"]
+    if kind == "extra_forbidden":
+        name = str(loc[-1]) if loc else "?"
+        message = f"unknown field '{name}'"
+        close = difflib.get_close_matches(name, fields, n=1) if fields else []
+        message += f"; did you mean '{close[0]}'?" if close else (
+            f"; known fields: {', '.join(fields)}" if fields else "")
+    elif kind == "missing" and loc:
+        message = f"missing field '{where}'"
+    elif kind == "missing":
+        message = message[0].lower() + message[1:]
+    elif kind == "union_tag_not_found":
+        message = f"no 'kind'; give one of: {', '.join(KIND_NAMES)}"
+    elif kind == "union_tag_invalid":
+        given = error.get("input", {}).get("kind") if isinstance(error.get("input"), dict) else None
+        close = difflib.get_close_matches(str(given), KIND_NAMES, n=1)
+        hint = f"did you mean '{close[0]}'?" if close else f"use one of: {', '.join(KIND_NAMES)}"
+        message = f"unknown kind '{given}'; {hint}"
+    elif kind == "string_type" and loc[-1:] == ("id",):
+        message = f"id {error.get('input')!r} is not a string; quote it: id: '{error.get('input')}'"
+    elif kind in ("unit_mismatch", "missing_unit", "invalid_quantity", "invalid_value"):
+        message = f"{where}: {message}" if where else message
+    else:
+        message = f"{where}: {message}" if where else message
+    return Finding(rule, Severity.ERROR, loaded.file, message, requirement=req_id,
+                   position=position)

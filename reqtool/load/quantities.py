@@ -1,0 +1,225 @@
+"""Quantities with units: the boundary where text like ``"15 deg/s"`` becomes numbers.
+
+Units are parsed by pint with reqtool's own definitions (``units.txt``), in which the angle
+is a base dimension. Every parsed quantity keeps the magnitude and unit the user wrote and
+carries its value in the canonical unit of its kind (deg, deg/s, Hz, s, ...), so that
+physics kernels downstream work on plain floats. Unit strings are parsed once and cached:
+a project of ten thousand requirements uses a handful of distinct units.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import re
+from dataclasses import dataclass
+from importlib import resources
+from typing import Any
+
+
+@dataclass(frozen=True, slots=True)
+class QuantityKind:
+    """A physical kind of quantity a field accepts, with its canonical unit."""
+
+    name: str
+    canonical: str
+    symbol: str
+    example: str
+
+    def show(self, value: float, digits: int = 4) -> str:
+        """Format a canonical value with the kind's symbol: ``15 °/s``, ``0.48 Hz``."""
+        return f"{format_number(value, digits)}{self.symbol}"
+
+
+ANGLE = QuantityKind("angle", "deg", "°", "5 deg")
+ANGULAR_RATE = QuantityKind("angular rate", "deg/s", " °/s", "15 deg/s")
+ANGULAR_ACCELERATION = QuantityKind("angular acceleration", "deg/s**2", " °/s²", "500 deg/s^2")
+FREQUENCY = QuantityKind("frequency", "Hz", " Hz", "10 Hz")
+DURATION = QuantityKind("duration", "s", " s", "40 s")
+RATIO = QuantityKind("ratio", "percent", " %", "10 %")
+GAIN = QuantityKind("gain", "dB", " dB", "6 dB")
+TORQUE = QuantityKind("torque", "N*m", " N·m", "5000 N*m")
+LENGTH = QuantityKind("length", "m", " m", "0.5 m")
+
+KINDS = (ANGLE, ANGULAR_RATE, ANGULAR_ACCELERATION, FREQUENCY, DURATION, RATIO, GAIN,
+         TORQUE, LENGTH)
+
+_NUMBER = re.compile(
+    r"^\s*(?P<sign>[±+-]?)\s*(?P<num>(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?"
+    r"|nan|inf|infinity)\s*(?P<unit>.*?)\s*$",
+    re.IGNORECASE,
+)
+
+
+class QuantityError(ValueError):
+    """A quantity that cannot be used. ``code`` names the finding it becomes."""
+
+    def __init__(self, code: str, message: str) -> None:
+        self.code = code
+        self.message = message
+        super().__init__(message)
+
+
+@dataclass(frozen=True, slots=True)
+class Quantity:
+    """A value as the user wrote it (``magnitude``, ``unit``) and in canonical units."""
+
+    magnitude: float
+    unit: str
+    value: float
+    kind: QuantityKind
+
+    def __str__(self) -> str:
+        return f"{format_number(self.magnitude, 6)} {self.unit}"
+
+    def show(self, digits: int = 4) -> str:
+        """The canonical value with its symbol, e.g. ``15 °/s``."""
+        return self.kind.show(self.value, digits)
+
+
+def format_number(value: float, digits: int = 2, *, trim: bool = True) -> str:
+    """Significant-digit formatting that never hides integer digits: 314.2 -> '314'.
+
+    ``trim=False`` keeps trailing zeros, as tables print them (0.30 Hz).
+    """
+    if value == 0 or not math.isfinite(value):
+        return f"{value:g}"
+    magnitude = math.floor(math.log10(abs(value)))
+    decimals = max(0, digits - 1 - magnitude)
+    text = f"{value:.{decimals}f}"
+    if trim and "." in text:
+        text = text.rstrip("0").rstrip(".")
+    return text
+
+
+def floor_to_digits(value: float, digits: int = 2) -> float:
+    """Round a positive value *down* to ``digits`` significant digits (safe suggestions)."""
+    if value <= 0 or not math.isfinite(value):
+        return value
+    scale = 10.0 ** (math.floor(math.log10(value)) - digits + 1)
+    return math.floor(value / scale * (1 + 1e-12)) * scale
+
+
+@functools.lru_cache(maxsize=1)
+def _registry() -> Any:
+    import pint
+
+    definitions = resources.files("reqtool.load").joinpath("units.txt")
+    with resources.as_file(definitions) as path:
+        return pint.UnitRegistry(str(path), autoconvert_offset_to_baseunit=False)
+
+
+@functools.lru_cache(maxsize=1024)
+def _units(text: str) -> tuple[Any, frozenset[tuple[str, float]]]:
+    registry = _registry()
+    try:
+        units = registry.parse_units(text)
+    except Exception as exc:  # pint raises several types for unknown or malformed units
+        raise QuantityError("invalid_quantity", _unknown_unit_message(text, exc)) from None
+    return units, frozenset(dict(units.dimensionality).items())
+
+
+def _unknown_unit_message(text: str, exc: Exception) -> str:
+    return (f"unknown unit '{text}'; use one such as deg, rad, arcmin, deg/s, rad/s, Hz, s, "
+            "ms, %, dB, N*m")
+
+
+@functools.lru_cache(maxsize=1024)
+def _dimensions(kind: QuantityKind) -> frozenset[tuple[str, float]]:
+    return _units(kind.canonical)[1]
+
+
+_ANGULAR_FREQUENCY = frozenset({("[angle]", 1.0), ("[time]", -1.0)})
+
+
+@functools.lru_cache(maxsize=1024)
+def _converter(unit_text: str, kind: QuantityKind) -> tuple[str, float] | None:
+    """How to bring ``unit_text`` to ``kind``'s canonical unit: ('linear', factor),
+    ('db', factor) for a plain ratio given as a gain, or None if the dimension is wrong."""
+    registry = _registry()
+    units, dims = _units(unit_text)
+    if dims == _dimensions(kind):
+        return "linear", float(registry.Quantity(1.0, units).to(kind.canonical).magnitude)
+    if kind is FREQUENCY and dims == _ANGULAR_FREQUENCY:
+        # An angular frequency: one cycle is one turn (2π rad), so rad/s / 2π = Hz.
+        return "linear", float(registry.Quantity(1.0, units).to("turn/s").magnitude)
+    if kind is GAIN and not dims:
+        return "db", float(registry.Quantity(1.0, units).to("").magnitude)
+    return None
+
+
+def _describe_dimension(unit_text: str) -> str:
+    _, dims = _units(unit_text)
+    for kind in KINDS:
+        if dims == _dimensions(kind) and kind is not RATIO:
+            return f"{kind.name}"
+    if dims == _ANGULAR_FREQUENCY:
+        return "angular rate"
+    return "dimensionless" if not dims else "other"
+
+
+def parse_quantity(raw: Any, kinds: tuple[QuantityKind, ...], *,
+                   minimum: str | None = "positive") -> Quantity:
+    """Parse ``raw`` (YAML value) as a quantity of one of ``kinds``.
+
+    ``minimum`` is ``"positive"`` (> 0), ``"nonnegative"`` (>= 0) or None (any finite).
+    Raises ``QuantityError`` whose ``code`` is ``unit_mismatch``, ``missing_unit``,
+    ``invalid_quantity`` or ``invalid_value``.
+    """
+    example = kinds[0].example
+    if isinstance(raw, bool) or raw is None or not isinstance(raw, (str, int, float)):
+        shown = "nothing" if raw is None else repr(raw)
+        raise QuantityError("invalid_quantity",
+                            f"expected a quantity with a unit such as '{example}', got {shown}")
+    if not isinstance(raw, str):
+        raise QuantityError(
+            "missing_unit",
+            f"{raw!r} has no unit; write it with one, e.g. '{raw} {kinds[0].canonical}'",
+        )
+    match = _NUMBER.match(raw)
+    if match is None:
+        raise QuantityError(
+            "invalid_quantity",
+            f"'{raw}' is not a number followed by a unit; write e.g. '{example}'",
+        )
+    unit_text = match["unit"]
+    magnitude = float(match["num"])
+    if match["sign"] == "-":
+        magnitude = -magnitude
+    if not unit_text:
+        raise QuantityError(
+            "missing_unit",
+            f"'{raw}' has no unit; write it with one, e.g. '{match['num']} {kinds[0].canonical}'",
+        )
+    conversion = None
+    for kind in kinds:
+        conversion = _converter(unit_text, kind)
+        if conversion is not None:
+            break
+    if conversion is None:
+        wanted = " or ".join(f"{k.name} (e.g. '{k.example}')" for k in kinds)
+        raise QuantityError(
+            "unit_mismatch",
+            f"'{raw}' is {_article(_describe_dimension(unit_text))}; this field takes {wanted}",
+        )
+    if not math.isfinite(magnitude):
+        raise QuantityError("invalid_value", f"'{raw}' is not a finite number")
+    mode, factor = conversion
+    if mode == "db":
+        if magnitude * factor <= 0:
+            raise QuantityError("invalid_value",
+                                f"'{raw}' is not a positive ratio; give a gain in dB")
+        value = 20.0 * math.log10(magnitude * factor)
+    else:
+        value = magnitude * factor
+    if minimum == "positive" and not value > 0:
+        raise QuantityError("invalid_value", f"'{raw}' must be greater than zero")
+    if minimum == "nonnegative" and value < 0:
+        raise QuantityError("invalid_value", f"'{raw}' must not be negative")
+    return Quantity(magnitude, unit_text, value, kind)
+
+
+def _article(text: str) -> str:
+    if text in ("dimensionless", "other"):
+        return "a quantity of another dimension" if text == "other" else "dimensionless"
+    return ("an " if text[0] in "aeiou" else "a ") + text

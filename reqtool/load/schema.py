@@ -1,0 +1,15 @@
+"""The JSON Schema of requirement documents, for editors (YAML language server) and CI."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from reqtool.load.model import RequirementDocument
+
+
+def document_schema() -> dict[str, Any]:
+    """JSON Schema (draft 2020-12) of a requirement document."""
+    schema = RequirementDocument.model_json_schema(mode="validation")
+    schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
+    schema["$id"] = "https://reqtool.invalid/schema/requirement-document.json"
+    return schema

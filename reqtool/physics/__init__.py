@@ -1,0 +1,1 @@
+"""Units-free physics kernels on plain floats and arrays (degrees, seconds, hertz)."""

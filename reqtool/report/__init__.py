@@ -1,0 +1,1 @@
+"""Report stage: writers of every output format (one module per format)."""

@@ -1,0 +1,71 @@
+"""JUnit XML check output: a test suite per document, a test case per requirement."""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+from typing import Any
+
+from reqtool.check.runner import CheckResult
+from reqtool.load.diagnostics import Finding, Severity
+from reqtool.report.findings.text import format_finding
+
+DOCUMENT_CASE = "(document)"
+
+
+def _case(suite: ET.Element, file: str, name: str, line: int | None,
+          findings: list[Finding]) -> tuple[int, int]:
+    case = ET.SubElement(suite, "testcase", classname=file, name=name, file=file)
+    if line is not None:
+        case.set("line", str(line))
+    errors = [f for f in findings if f.severity is Severity.ERROR]
+    others = [f for f in findings if f.severity is not Severity.ERROR]
+    for finding in errors:
+        failure = ET.SubElement(case, "failure", type=finding.rule, message=finding.message)
+        failure.text = format_finding(finding)
+    if others:
+        ET.SubElement(case, "system-out").text = "\n".join(format_finding(f) for f in others)
+    return 1, int(bool(errors))
+
+
+def to_element(result: CheckResult) -> ET.Element:
+    root = ET.Element("testsuites", name="reqtool check")
+    total_tests = total_failures = 0
+    by_file: dict[str, list[Finding]] = {}
+    for finding in result.findings:
+        by_file.setdefault(finding.file, []).append(finding)
+    for doc in result.loaded:
+        suite = ET.SubElement(root, "testsuite", name=doc.file)
+        findings = by_file.get(doc.file, [])
+        tests = failures = 0
+        names = []
+        for decl in doc.ids:
+            names.append(decl.id)
+            mine = [f for f in findings if f.requirement == decl.id and decl.file == f.file]
+            t, f = _case(suite, doc.file, decl.id, decl.position.line, mine)
+            tests, failures = tests + t, failures + f
+        rest = [f for f in findings if f.requirement not in names]
+        t, f = _case(suite, doc.file, DOCUMENT_CASE, None, rest)
+        tests, failures = tests + t, failures + f
+        suite.set("tests", str(tests))
+        suite.set("failures", str(failures))
+        suite.set("errors", "0")
+        total_tests, total_failures = total_tests + tests, total_failures + failures
+    if result.errors:
+        suite = ET.SubElement(root, "testsuite", name="unreadable files",
+                              tests=str(len(result.errors)), failures="0",
+                              errors=str(len(result.errors)))
+        for error in result.errors:
+            case = ET.SubElement(suite, "testcase", classname=error.file, name="read")
+            ET.SubElement(case, "error", type="unreadable", message=error.message).text = \
+                str(error)
+        total_tests += len(result.errors)
+    root.set("tests", str(total_tests))
+    root.set("failures", str(total_failures))
+    root.set("errors", str(len(result.errors)))
+    return root
+
+
+def render(result: CheckResult, **_: Any) -> str:
+    element = to_element(result)
+    ET.indent(element)
+    return ET.tostring(element, encoding="unicode", xml_declaration=True) + "\n"
