@@ -10,8 +10,10 @@ a project of ten thousand requirements uses a handful of distinct units.
 from __future__ import annotations
 
 import functools
+import importlib.abc
 import math
 import re
+import sys
 from dataclasses import dataclass
 from importlib import resources
 from typing import Any
@@ -100,8 +102,28 @@ def floor_to_digits(value: float, digits: int = 2) -> float:
     return math.floor(value / scale * (1 + 1e-12)) * scale
 
 
+class _ArrayLibrariesBlocked(importlib.abc.MetaPathFinder):
+    """Keeps pint from importing numpy and scipy, which it only needs for arrays.
+
+    reqtool converts scalar quantities at the boundary, so the check path need not pay
+    for numpy and scipy at start-up. Active only while pint itself is imported, and only
+    when numpy is not loaded already (then pint may use it as usual).
+    """
+
+    def find_spec(self, name: str, path: Any, target: Any = None) -> None:
+        if name.partition(".")[0] in ("numpy", "scipy"):
+            raise ImportError(f"{name} is not used by reqtool's unit parsing")
+
+
 @functools.lru_cache(maxsize=1)
 def _registry() -> Any:
+    if "pint" not in sys.modules and "numpy" not in sys.modules:
+        blocker = _ArrayLibrariesBlocked()
+        sys.meta_path.insert(0, blocker)
+        try:
+            import pint
+        finally:
+            sys.meta_path.remove(blocker)
     import pint
 
     definitions = resources.files("reqtool.load").joinpath("units.txt")
@@ -140,12 +162,20 @@ def _converter(unit_text: str, kind: QuantityKind) -> tuple[str, float] | None:
     units, dims = _units(unit_text)
     if dims == _dimensions(kind):
         return "linear", float(registry.Quantity(1.0, units).to(kind.canonical).magnitude)
-    if kind is FREQUENCY and dims == _ANGULAR_FREQUENCY:
+    if kind is FREQUENCY and dims == _ANGULAR_FREQUENCY and _in_radians(units):
         # An angular frequency: one cycle is one turn (2π rad), so rad/s / 2π = Hz.
+        # Only radians count: '10 deg/s' for a bandwidth is a slew rate written by mistake.
         return "linear", float(registry.Quantity(1.0, units).to("turn/s").magnitude)
     if kind is GAIN and not dims:
         return "db", float(registry.Quantity(1.0, units).to("").magnitude)
     return None
+
+
+def _in_radians(units: Any) -> bool:
+    registry = _registry()
+    angle_units = [name for name in units._units
+                   if "[angle]" in registry.get_dimensionality(name)]
+    return all(name.endswith("radian") for name in angle_units)
 
 
 def _describe_dimension(unit_text: str) -> str:
@@ -223,3 +253,12 @@ def _article(text: str) -> str:
     if text in ("dimensionless", "other"):
         return "a quantity of another dimension" if text == "other" else "dimensionless"
     return ("an " if text[0] in "aeiou" else "a ") + text
+
+# Kinds of the analysis file (``reqtool analyze``): pitch-plane coefficients, wind, gains.
+SPEED = QuantityKind("speed", "m/s", " m/s", "12 m/s")
+ACCELERATION = QuantityKind("acceleration", "m/s**2", " m/s²", "9.81 m/s^2")
+ACCELERATION_PER_ANGLE = QuantityKind("acceleration per angle", "m/s**2/rad", " m/s²/rad",
+                                      "27 m/s^2/rad")
+PER_SECOND_SQUARED = QuantityKind("per second squared", "1/s**2", " 1/s²", "8.2 1/s^2")
+PER_SECOND = QuantityKind("per second", "1/s", " 1/s", "0.02 1/s")
+ATTITUDE_GAIN = QuantityKind("attitude gain", "deg/deg", " °/°", "1.2 deg/deg")

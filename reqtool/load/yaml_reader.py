@@ -86,7 +86,7 @@ def read_yaml(path: Path | str, *, display: str | None = None,
         if size > max_bytes:
             raise SourceError(
                 name,
-                f"file is {size / 1e6:.1f} MB, over the {max_bytes / 1e6:.0f} MB limit for a "
+                f"file is {size / 2**20:.1f} MiB, over the {max_bytes / 2**20:g} MiB limit for a "
                 "requirement document; split it into several documents",
             )
         with open(path, "rb") as handle:
