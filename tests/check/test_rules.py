@@ -123,7 +123,8 @@ def test_slew_rate_excess_within_tolerance_is_a_warning(
 
 def test_rules_can_be_relevelled_and_switched_off(write: Callable[[str, str], Path]) -> None:
     body = "  - {id: T-3, kind: bandwidth, min: 10 Hz}\n"
-    config = 'required = []\n[rules]\nbandwidth-without-amplitude = "warning"\ndesign-point = "off"\n'
+    config = ('required = []\n[rules]\nbandwidth-without-amplitude = "warning"\n'
+              'design-point = "off"\n')
     result = run(write, body, config)
     levels = {f.rule: f.severity.label for f in result.findings}
     assert levels["bandwidth-without-amplitude"] == "warning"
