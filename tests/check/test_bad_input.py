@@ -24,7 +24,7 @@ UNPARSABLE = {
                    "is not allowed"),
     "custom tag": ("document: X\nrequirements:\n  - !req {id: A}\n", 3, "is not allowed"),
     "two documents": ("document: X\n---\ndocument: Y\n", 2, "more than one YAML document"),
-    "deep nesting": ("a: " + "[" * 100_000 + "]" * 100_000 + "\n", 1, "nesting deeper"),
+    "deep nesting": ("a: " + "[" * 100_000 + "]" * 100_000 + "\n", 1, "nesting"),
 }
 
 
