@@ -1,0 +1,66 @@
+"""The README documents what exists: every rule, every kind, every flag it names."""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Callable
+from pathlib import Path
+
+from reqtool.check.rules import RULES
+from reqtool.check.runner import check_paths
+from reqtool.cli.main import build_parser
+from reqtool.load.model import KIND_NAMES
+from tests.conftest import ROOT
+
+README = (ROOT / "README.md").read_text(encoding="utf-8")
+
+
+def _table_names(header: str) -> list[str]:
+    section = README.split(header, 1)[1]
+    return re.findall(r"^\| `([a-z_-]+)` \|", section.split("\n## ", 1)[0], re.M)
+
+
+def test_readme_rule_table_is_the_rule_catalogue() -> None:
+    names = _table_names("## The rules")
+    assert names == list(RULES)
+    for name in names:
+        row = next(line for line in README.splitlines() if line.startswith(f"| `{name}` |"))
+        assert f"| {RULES[name].severity.label} |" in row
+
+
+def test_readme_kind_table_lists_every_kind() -> None:
+    assert sorted(_table_names("## The requirement format")) == sorted(KIND_NAMES)
+
+
+def test_every_flag_the_readme_names_exists() -> None:
+    parser = build_parser()
+    known: set[str] = set()
+    for action in parser._subparsers._group_actions[0].choices.values():  # type: ignore[union-attr]
+        for option in action._actions:
+            known.update(option.option_strings)
+    known.update({"--version"})
+    commands = "\n".join(re.findall(r"`reqtool [^`]*`", README))
+    documented = set(re.findall(r"(?<![\w-])(--[a-z][a-z-]*|-[a-z])\b", commands))
+    assert documented <= known, documented - known
+
+
+def test_config_in_pyproject_tool_table_is_found(write: Callable[[str, str], Path]) -> None:
+    write("pyproject.toml", '[project]\nname = "x"\n[tool.reqtool]\nrequired = []\n'
+                            '[tool.reqtool.rules]\ndesign-point = "off"\n')
+    doc = write("requirements/doc.yaml", "document: X\nrequirements:\n"
+                "  - {id: A, kind: vector_angle, max: 5 deg}\n"
+                "  - {id: B, kind: slew_rate, min: 15 deg/s}\n")
+    result = check_paths([doc])
+    assert result.config.file is not None and result.config.file.endswith("pyproject.toml")
+    assert result.findings == []
+
+
+def test_default_paths_and_exclude_come_from_the_config(
+        write: Callable[[str, str], Path]) -> None:
+    config = write("reqtool.toml", 'paths = ["specs"]\nexclude = ["specs/drafts/*"]\n'
+                                   "required = []\n")
+    write("specs/a.yaml", "document: A\nrequirements:\n  - {id: A, kind: overshoot, max: 5 %}\n")
+    write("specs/drafts/b.yaml", "document: B\nrequirements: [oops\n")
+    result = check_paths(config_file=config)
+    assert [Path(f).name for f in result.files] == ["a.yaml"]
+    assert result.exit_status == 0
