@@ -1,0 +1,92 @@
+"""Analyze stage: the pitch-loop simulation and the six-step derivation of TVC requirements.
+
+Python API::
+
+    from reqtool.analyze import run_analysis
+    result = run_analysis("analyses/vls1.yaml")
+    result.steps.critical_wind_factor, result.steps.design_point_hz, result.fingerprint
+
+``load_analysis`` gives the validated file and the runnable ``FlightModel`` without running
+the steps (for Monte Carlo or custom studies: ``model.run(factor, ...)``).
+"""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+from reqtool.analyze.flight import FlightModel, Run, build_flight
+from reqtool.analyze.six_steps import (
+    SixSteps,
+    StepResults,
+    find_critical_wind_factor,
+    find_loss_of_control_factor,
+    first_crossing,
+    run_six_steps,
+)
+from reqtool.analyze.spec import AnalysisSpec, load_spec
+from reqtool.analyze.wind import WindProfile
+from reqtool.load.diagnostics import SourceError
+from reqtool.load.yaml_reader import LoadedYaml
+
+__all__ = [
+    "AnalysisResult",
+    "FlightModel",
+    "LoadedAnalysis",
+    "Run",
+    "StepResults",
+    "WindProfile",
+    "find_critical_wind_factor",
+    "find_loss_of_control_factor",
+    "first_crossing",
+    "load_analysis",
+    "run_analysis",
+]
+
+
+@dataclass(slots=True)
+class LoadedAnalysis:
+    spec: AnalysisSpec
+    source: LoadedYaml
+    model: FlightModel
+    fingerprint: str
+
+
+@dataclass(slots=True)
+class AnalysisResult:
+    """The six steps of one analysis file, the recorded runs, and the inputs' fingerprint."""
+
+    file: str
+    title: str
+    fingerprint: str
+    steps: StepResults
+    model: FlightModel
+    runs: dict[str, Run] = field(default_factory=dict)
+
+    def steps_dict(self) -> dict[str, Any]:
+        return asdict(self.steps)
+
+
+def load_analysis(path: Path | str, display: str | None = None) -> LoadedAnalysis:
+    """Validate an analysis file and build its flight model (SourceError on bad input)."""
+    path = Path(path)
+    spec, loaded = load_spec(path, display=display)
+    model = build_flight(spec, loaded, path.parent)
+    digest = hashlib.sha256()
+    try:
+        digest.update(path.read_bytes())
+    except OSError as exc:  # pragma: no cover - read_yaml already read it
+        raise SourceError(loaded.file, f"cannot read file: {exc}") from None
+    if model.wind_bytes is not None:
+        digest.update(model.wind_bytes)
+    return LoadedAnalysis(spec, loaded, model, digest.hexdigest())
+
+
+def run_analysis(path: Path | str, display: str | None = None) -> AnalysisResult:
+    """Run the six steps of Section 4 on one analysis file."""
+    analysis = load_analysis(path, display)
+    six: SixSteps = run_six_steps(analysis.spec, analysis.source, analysis.model)
+    return AnalysisResult(analysis.source.file, analysis.spec.analysis, analysis.fingerprint,
+                          six.steps, analysis.model, six.runs)

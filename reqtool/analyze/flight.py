@@ -1,0 +1,231 @@
+"""From a validated analysis file to a runnable flight: arrays on the time grid, one call per run.
+
+Everything with units ends here: tables are converted to SI and radians and interpolated
+once onto the half-step grid of the fixed-step kernel (``reqtool.physics.pitch_loop``),
+gains are taken from the table or designed by LQR at each schedule point, and the closed
+loop is checked for stability at every schedule point before anything is simulated.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import numpy.typing as npt
+
+from reqtool.analyze.spec import AnalysisSpec
+from reqtool.analyze.wind import WindProfile, build_wind
+from reqtool.load.diagnostics import Position, SourceError
+from reqtool.load.yaml_reader import LoadedYaml
+from reqtool.physics import pitch_loop as pl
+
+FloatArray = npt.NDArray[np.float64]
+DEG = math.pi / 180.0
+
+_ACTUATORS = {"ideal": pl.ACTUATOR_IDEAL, "first_order": pl.ACTUATOR_FIRST_ORDER,
+              "second_order": pl.ACTUATOR_SECOND_ORDER}
+
+
+@dataclass(slots=True)
+class Run:
+    """One simulated flight. Angles in degrees, rates in deg/s, times in s."""
+
+    wind_factor: float
+    beta_max_deg: float
+    status: int
+    end_time: float
+    max_beta_deg: float
+    max_error_deg: float
+    max_rate_deg_s: float
+    max_command_deg: float
+    times: FloatArray | None = None
+    series: FloatArray | None = None  # (len(times), 8) in SI/rad, pitch_loop.OUTPUT_NAMES
+
+    @property
+    def lost_control(self) -> bool:
+        return self.status == pl.STATUS_LOST_CONTROL
+
+    @property
+    def blew_up(self) -> bool:
+        return self.status == pl.STATUS_BLOW_UP
+
+
+@dataclass(slots=True)
+class FlightModel:
+    """The analysis file as arrays for the kernel, plus what is needed to run it."""
+
+    times: FloatArray  # step boundaries, s
+    grid: FloatArray  # (2·n_steps + 1, 15) on half steps, SI/rad
+    dt: float
+    n_steps: int
+    x0: FloatArray
+    actuator: int
+    omega: float  # rad/s
+    zeta: float
+    delay_steps: int
+    rate_limit: float  # rad/s, inf for none
+    error_limit: float  # rad
+    beta_max: float  # rad
+    altitude: FloatArray  # m, at step boundaries
+    wind: WindProfile
+    wind_bytes: bytes | None = None
+    gains_designed: list[tuple[float, float, float, float]] = field(default_factory=list)
+
+    def run(self, wind_factor: float, *, beta_max_deg: float | None = None,
+            saturate: bool = True, rate_limited: bool = False, record: bool = False) -> Run:
+        """Simulate the flight at ``wind_factor`` (saturated at β_max unless ``saturate`` is
+        off; with the file's rate limit only if ``rate_limited``)."""
+        beta_max = math.inf if not saturate else (
+            self.beta_max if beta_max_deg is None else beta_max_deg * DEG)
+        rate = self.rate_limit if rate_limited else math.inf
+        out = np.empty((self.n_steps + 1 if record else 1, pl.N_OUTPUTS))
+        status, last, mb, me, mr, mc = pl.simulate(
+            self.grid, self.dt, self.n_steps, self.x0, float(wind_factor), beta_max,
+            self.actuator, self.omega, self.zeta, self.delay_steps, rate, self.error_limit,
+            out, record)
+        result = Run(float(wind_factor), beta_max / DEG, int(status), float(self.times[last]),
+                     mb / DEG, me / DEG, mr / DEG, mc / DEG)
+        if record:
+            result.times = self.times[: last + 1]
+            result.series = out[: last + 1]
+        return result
+
+
+def _interp(times: FloatArray, points: list[float], values: list[float]) -> FloatArray:
+    return np.asarray(np.interp(times, np.array(points), np.array(values)), dtype=np.float64)
+
+
+def coefficient_rows(spec: AnalysisSpec, times: FloatArray, wind: WindProfile,
+                     gains: tuple[list[float], FloatArray] | None = None) -> FloatArray:
+    """The 15 kernel columns (SI/rad) at ``times``; ``gains`` overrides the gain table."""
+    rows = np.zeros((times.size, pl.N_COLUMNS))
+    vehicle = spec.vehicle.table
+    vt = [row.t.value for row in vehicle]
+    rows[:, pl.U] = _interp(times, vt, [r.u.value for r in vehicle])
+    rows[:, pl.Z_ALPHA] = _interp(times, vt, [r.Z_alpha.value for r in vehicle])
+    rows[:, pl.Z_BETA] = _interp(times, vt, [r.Z_beta.value for r in vehicle])
+    rows[:, pl.MU_ALPHA] = _interp(times, vt, [r.mu_alpha.value for r in vehicle])
+    rows[:, pl.MU_BETA] = _interp(times, vt, [r.mu_beta.value for r in vehicle])
+    rows[:, pl.MU_Q] = _interp(times, vt, [r.mu_q.value for r in vehicle])
+    rows[:, pl.GRAVITY] = _interp(times, vt, [r.g.value for r in vehicle])
+    program = spec.trajectory.pitch_program
+    rows[:, pl.THETA_REF] = _interp(times, [p.t.value for p in program],
+                                    [p.theta.value * DEG for p in program])
+    if all(r.theta_0 is not None for r in vehicle):
+        rows[:, pl.THETA_0] = _interp(times, vt, [r.theta_0.value * DEG  # type: ignore[union-attr]
+                                                  for r in vehicle])
+    else:
+        rows[:, pl.THETA_0] = rows[:, pl.THETA_REF]
+    if gains is not None:
+        schedule, values = gains
+        for column, index in ((pl.K_P, 0), (pl.K_I, 1), (pl.K_D, 2)):
+            rows[:, column] = _interp(times, schedule, list(values[:, index]))
+    else:
+        table = spec.controller.gains
+        assert table is not None
+        gt = [g.t.value for g in table]
+        rows[:, pl.K_P] = _interp(times, gt, [g.K_p.value for g in table])
+        rows[:, pl.K_I] = _interp(times, gt, [g.K_i.value for g in table])
+        rows[:, pl.K_D] = _interp(times, gt, [g.K_d.value for g in table])
+    altitude = _altitude(spec, times)
+    rows[:, pl.WIND] = wind.speed(altitude, times)
+    return pl.add_gravity_columns(rows)
+
+
+def _altitude(spec: AnalysisSpec, times: FloatArray) -> FloatArray:
+    points = spec.trajectory.altitude
+    return _interp(times, [p.t.value for p in points], [p.h.value for p in points])
+
+
+def design_lqr_gains(spec: AnalysisSpec, wind: WindProfile) -> tuple[list[float], FloatArray]:
+    """K_p, K_i, K_d at each schedule point by LQR (python-control) on the attitude loop.
+
+    Design model (Section 3.3, SISO): states (∫e, e, q), θ̈ = μ_α·e - μ_q·q - μ_β·β with
+    α ≈ Δθ for the fast attitude dynamics; weights Q = diag(integral, attitude, rate),
+    R = nozzle. The resulting u = -K x is the PI + rate law β = K_p e + K_i ∫e + K_d q.
+    """
+    import control
+
+    lqr = spec.controller.lqr
+    assert lqr is not None
+    schedule = [t.value for t in lqr.times] if lqr.times else [
+        r.t.value for r in spec.vehicle.table]
+    zero_gains = (schedule, np.zeros((len(schedule), 3)))
+    rows = coefficient_rows(spec, np.array(schedule), wind, zero_gains)
+    gains = np.zeros((len(schedule), 3))
+    weights = np.diag([lqr.integral, lqr.attitude, lqr.rate])
+    for index, row in enumerate(rows):
+        a = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [0.0, row[pl.MU_ALPHA], -row[pl.MU_Q]]])
+        b = np.array([[0.0], [0.0], [row[pl.MU_BETA]]])  # input -β
+        k, _, _ = control.lqr(a, b, weights, np.array([[lqr.nozzle]]))
+        gains[index] = (k[0, 1], k[0, 0], k[0, 2])  # K_p, K_i, K_d
+    return schedule, gains
+
+
+def build_flight(spec: AnalysisSpec, loaded: LoadedYaml, base_dir: Path) -> FlightModel:
+    """Arrays for the kernel; raises SourceError for an unstable closed loop."""
+    wind, wind_bytes = build_wind(spec.wind.profile, spec.wind.gust, base_dir, loaded.file)
+    sim = spec.simulation
+    dt = sim.step.value
+    n_steps = round((sim.end.value - sim.start.value) / dt)
+    times = np.asarray(sim.start.value + dt * np.arange(n_steps + 1), dtype=np.float64)
+    half = np.asarray(sim.start.value + 0.5 * dt * np.arange(2 * n_steps + 1),
+                      dtype=np.float64)
+    gains = design_lqr_gains(spec, wind) if spec.controller.lqr is not None else None
+    grid = np.ascontiguousarray(coefficient_rows(spec, half, wind, gains))
+    act = spec.actuator
+    model = FlightModel(
+        times=times, grid=grid, dt=dt, n_steps=n_steps,
+        x0=np.array([0.0, grid[0, pl.THETA_REF], 0.0, 0.0, 0.0, 0.0]),
+        actuator=_ACTUATORS[act.model],
+        omega=2 * math.pi * act.bandwidth.value if act.bandwidth is not None else 0.0,
+        zeta=act.damping if act.damping is not None else 0.0,
+        delay_steps=round(act.delay.value / dt) if act.delay is not None else 0,
+        rate_limit=act.rate_limit.value * DEG if act.rate_limit is not None else math.inf,
+        error_limit=spec.criteria.attitude_error_limit.value * DEG,
+        beta_max=act.beta_max.value * DEG,
+        altitude=_altitude(spec, times), wind=wind, wind_bytes=wind_bytes)
+    if gains is not None:
+        model.gains_designed = [(t, float(g[0]), float(g[1]), float(g[2]))
+                                for t, g in zip(gains[0], gains[1], strict=True)]
+    check_stability(spec, loaded, model, wind, gains)
+    return model
+
+
+def check_stability(spec: AnalysisSpec, loaded: LoadedYaml, model: FlightModel,
+                    wind: WindProfile, gains: tuple[list[float], FloatArray] | None) -> None:
+    """The frozen closed loop (no saturation) must be stable at every schedule point."""
+    start, end = model.times[0], model.times[-1]
+    points = {float(start), float(end)}
+    points.update(r.t.value for r in spec.vehicle.table)
+    if gains is not None:
+        points.update(gains[0])
+    elif spec.controller.gains is not None:
+        points.update(g.t.value for g in spec.controller.gains)
+    checked = np.array(sorted(p for p in points if start <= p <= end))
+    rows = coefficient_rows(spec, checked, wind, gains)
+    for time, row in zip(checked, rows, strict=True):
+        eigenvalues = np.linalg.eigvals(pl.closed_loop_matrix(row, model.actuator, model.omega,
+                                                              model.zeta))
+        worst = eigenvalues[np.argmax(eigenvalues.real)]
+        if worst.real > 1e-9:
+            where, position = _gain_field(spec, loaded, float(time))
+            raise SourceError(
+                loaded.file,
+                f"{where}: the closed loop is unstable at t = {time:g} s (eigenvalue "
+                f"{worst.real:.3g}{worst.imag:+.3g}j 1/s with K_p = {row[pl.K_P]:.3g}, "
+                f"K_i = {row[pl.K_I]:.3g} 1/s, K_d = {row[pl.K_D]:.3g} s, "
+                f"μ_α/μ_β = {row[pl.MU_ALPHA] / row[pl.MU_BETA]:.3g}); raise K_p above "
+                "μ_α/μ_β and add rate gain K_d, or change the LQR weights", position)
+
+
+def _gain_field(spec: AnalysisSpec, loaded: LoadedYaml, time: float,
+                ) -> tuple[str, Position | None]:
+    if spec.controller.gains is None:
+        return "controller.lqr", loaded.position(("controller", "lqr"))
+    times = np.array([g.t.value for g in spec.controller.gains])
+    index = int(np.argmin(np.abs(times - time)))
+    return (f"controller.gains[{index}]",
+            loaded.position(("controller", "gains", index)))

@@ -1,0 +1,143 @@
+"""What ``reqtool analyze`` writes: the steps table, JSON, CSV time series, written atomically.
+
+Every file is written to a temporary file in the output directory and then moved into place
+with ``os.replace``, so a reader never sees a half-written file.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from reqtool.analyze import AnalysisResult
+from reqtool.analyze.flight import Run
+from reqtool.atomic_write import write_atomic
+from reqtool.load.quantities import format_number
+from reqtool.physics import pitch_loop as pl
+
+RUN_TITLES = {
+    "nominal": "step 1: no wind",
+    "wind": "step 2: wind",
+    "critical": "step 4: critical wind factor",
+    "loss": "step 4: loss-of-control wind factor",
+}
+
+
+def _finite(value: Any) -> Any:
+    if isinstance(value, float) and not math.isfinite(value):
+        raise ValueError("non-finite result")  # never NaN in the output
+    return value
+
+
+def result_json(result: AnalysisResult, files: list[str]) -> dict[str, Any]:
+    steps = {key: _finite(value) for key, value in result.steps_dict().items()}
+    runs = {
+        name: {"wind_factor": run.wind_factor, "status": _STATUS[run.status],
+               "end_time_s": run.end_time, "max_deflection_deg": run.max_beta_deg,
+               "max_attitude_error_deg": run.max_error_deg,
+               "max_slew_rate_deg_s": run.max_rate_deg_s}
+        for name, run in result.runs.items()
+    }
+    return {"file": result.file, "analysis": result.title, "fingerprint": result.fingerprint,
+            "steps": steps, "runs": runs, "outputs": files}
+
+
+_STATUS = {pl.STATUS_OK: "ok", pl.STATUS_LOST_CONTROL: "lost_control",
+           pl.STATUS_BLOW_UP: "blow_up"}
+
+
+def steps_table(result: AnalysisResult) -> str:
+    s = result.steps
+    held = "control holds" if s.wind_control_holds else "CONTROL LOST"
+
+    def n(value: float, digits: int = 3) -> str:
+        return format_number(value, digits)
+
+    rows = [
+        ("1", "max nozzle deflection, no wind", f"{n(s.nominal_max_deflection_deg)}°"),
+        ("2", f"max nozzle deflection, wind × {n(s.wind_factor)}",
+         f"{n(s.wind_max_deflection_deg)}° ({held}, max attitude error "
+         f"{n(s.wind_max_attitude_error_deg)}°)"),
+        ("3", "nozzle saturation β_max", f"±{n(s.beta_max_deg)}°"),
+        ("4", "wind factor at which max |β| reaches β_max",
+         f"{n(s.critical_wind_factor, 4)} (± {n(s.factor_resolution)})"),
+        ("4", "wind factor at which control is lost",
+         f"{n(s.loss_of_control_wind_factor, 4)} (at t = {n(s.loss_of_control_time_s, 4)} s)"),
+        ("5", "minimum required slew rate ω_SR = max |dβ/dt|",
+         f"{n(s.required_slew_rate_deg_s)} °/s"),
+        ("6", "design point D_P = B_w,min = ω_SR / (2π β_max)", f"{n(s.design_point_hz)} Hz"),
+    ]
+    if s.slew_rate_margin_factor != 1.0:
+        rows.append(("6", f"with margins × {n(s.slew_rate_margin_factor)}",
+                     f"ω_SR {n(s.required_slew_rate_with_margins_deg_s)} °/s, "
+                     f"D_P {n(s.design_point_with_margins_hz)} Hz"))
+    if s.rate_limit_deg_s is not None:
+        rows.append(("4'", f"with rate limit {n(s.rate_limit_deg_s)} °/s: critical / loss",
+                     f"{n(s.rate_limited_critical_wind_factor or 0.0, 4)} / "
+                     f"{n(s.rate_limited_loss_of_control_wind_factor or 0.0, 4)}"))
+    width = max(len(r[1]) for r in rows)
+    lines = [f"{result.title}  ({result.file})", ""]
+    lines += [f"  {step:<3} {what:<{width}}  {value}" for step, what, value in rows]
+    lines += ["", f"  inputs sha256 {result.fingerprint}"]
+    return "\n".join(lines)
+
+
+def run_csv(result: AnalysisResult, run: Run) -> bytes:
+    """Time series of one run: t, β, β_cmd, dβ/dt, θ_ref, θ, error, q, w, α, wind, h."""
+    assert run.times is not None and run.series is not None
+    model = result.model
+    count = run.times.size
+    series = run.series
+    deg = 180.0 / math.pi
+    beta = series[:, pl.OUT_BETA]
+    rate = np.zeros(count)
+    rate[1:] = np.diff(beta) / model.dt
+    columns = {
+        "t_s": run.times,
+        "beta_deg": beta * deg,
+        "beta_cmd_deg": series[:, pl.OUT_BETA_CMD] * deg,
+        "beta_rate_deg_s": rate * deg,
+        "theta_ref_deg": model.grid[: 2 * count : 2, pl.THETA_REF] * deg,
+        "theta_deg": series[:, pl.OUT_THETA] * deg,
+        "attitude_error_deg": series[:, pl.OUT_ERROR] * deg,
+        "q_deg_s": series[:, pl.OUT_Q] * deg,
+        "w_m_s": series[:, pl.OUT_W],
+        "alpha_deg": series[:, pl.OUT_ALPHA] * deg,
+        "wind_m_s": series[:, pl.OUT_WIND],
+        "altitude_m": model.altitude[:count],
+    }
+    text = io.StringIO()
+    writer = csv.writer(text, lineterminator="\n")
+    writer.writerow(columns)
+    table = np.column_stack(list(columns.values()))
+    for row in table:
+        writer.writerow(f"{value:.9g}" for value in row)
+    return text.getvalue().encode()
+
+
+def write_outputs(result: AnalysisResult, out_dir: Path, plots: bool = True) -> list[str]:
+    """CSV time series of every recorded run, plus SVG plots; returns the paths written."""
+    stem = Path(result.file).stem
+    written: list[str] = []
+    for name, run in result.runs.items():
+        path = out_dir / f"{stem}_{name}.csv"
+        write_atomic(path, run_csv(result, run))
+        written.append(str(path))
+    if plots:
+        from reqtool.analyze.plots import render_plots
+
+        for name, data in render_plots(result).items():
+            path = out_dir / f"{stem}_{name}.svg"
+            write_atomic(path, data)
+            written.append(str(path))
+    return written
+
+
+def json_text(result: AnalysisResult, files: list[str]) -> str:
+    return json.dumps(result_json(result, files), indent=2, allow_nan=False)

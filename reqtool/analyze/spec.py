@@ -1,0 +1,388 @@
+"""The analysis file (``analyses/*.yaml``): pydantic models of what users write.
+
+An analysis file states a vehicle (the pitch-plane coefficients of the paper's Eqs. 14-15
+as tables over flight time), a reference trajectory (pitch program θ_ref(t) and altitude
+h(t)), a controller (PI + rate feedback gains, as tables or designed by LQR), an actuator,
+a wind, the simulation window and the criteria of the six steps. Quantities carry units.
+``load_spec`` validates it and turns every defect into one ``SourceError`` with the file,
+line and column of the offending field.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, StrictStr, ValidationError, model_validator
+from pydantic_core import PydanticCustomError
+
+from reqtool.load.diagnostics import Position, SourceError
+from reqtool.load.model import QuantityField
+from reqtool.load.quantities import (
+    ACCELERATION,
+    ACCELERATION_PER_ANGLE,
+    ANGLE,
+    ANGULAR_RATE,
+    ATTITUDE_GAIN,
+    DURATION,
+    FREQUENCY,
+    LENGTH,
+    PER_SECOND,
+    PER_SECOND_SQUARED,
+    SPEED,
+    Quantity,
+)
+from reqtool.load.yaml_reader import LoadedYaml, PathKey, read_yaml
+
+Time = Annotated[Quantity, QuantityField((DURATION,), "nonnegative")]
+Step = Annotated[Quantity, QuantityField((DURATION,))]
+Delay = Annotated[Quantity, QuantityField((DURATION,), "nonnegative")]
+Speed = Annotated[Quantity, QuantityField((SPEED,))]
+SignedSpeed = Annotated[Quantity, QuantityField((SPEED,), None)]
+Altitude = Annotated[Quantity, QuantityField((LENGTH,), "nonnegative")]
+PositiveLength = Annotated[Quantity, QuantityField((LENGTH,))]
+LengthNonNegative = Annotated[Quantity, QuantityField((LENGTH,), "nonnegative")]
+ZCoefficient = Annotated[
+    Quantity, QuantityField((ACCELERATION_PER_ANGLE, ACCELERATION), "nonnegative")]
+MuCoefficient = Annotated[Quantity, QuantityField((PER_SECOND_SQUARED,), None)]
+MuBeta = Annotated[Quantity, QuantityField((PER_SECOND_SQUARED,))]
+Damping = Annotated[Quantity, QuantityField((PER_SECOND,), "nonnegative")]
+Gravity = Annotated[Quantity, QuantityField((ACCELERATION,), "nonnegative")]
+AngleAny = Annotated[Quantity, QuantityField((ANGLE,), None)]
+PositiveAngle = Annotated[Quantity, QuantityField((ANGLE,))]
+GainP = Annotated[Quantity, QuantityField((ATTITUDE_GAIN,), "nonnegative")]
+GainI = Annotated[Quantity, QuantityField((PER_SECOND,), "nonnegative")]
+GainD = Annotated[Quantity, QuantityField((DURATION,), "nonnegative")]
+Bandwidth = Annotated[Quantity, QuantityField((FREQUENCY,))]
+RateLimit = Annotated[Quantity, QuantityField((ANGULAR_RATE,))]
+
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, str_strip_whitespace=True)
+
+
+class VehicleRow(_Strict):
+    """Pitch-plane coefficients at one flight time (Eqs. 14-15)."""
+
+    t: Time
+    u: Speed = Field(description="Longitudinal velocity (Eq. 14), > 0")
+    Z_alpha: ZCoefficient = Field(description="Normal acceleration per angle of attack")
+    Z_beta: ZCoefficient = Field(description="Normal acceleration per nozzle angle")
+    mu_alpha: MuCoefficient = Field(description="Pitch acceleration per α; > 0 is unstable")
+    mu_beta: MuBeta = Field(description="Pitch acceleration per nozzle angle (control power)")
+    mu_q: Damping = Field(description="Pitch damping (aerodynamic plus jet damping)")
+    g: Gravity = Field(description="Gravitational acceleration")
+    theta_0: AngleAny | None = Field(
+        None, description="Linearisation pitch angle; omitted: the pitch program θ_ref(t)")
+
+
+class Vehicle(_Strict):
+    source: StrictStr | None = None
+    table: list[VehicleRow] = Field(min_length=1)
+
+
+class PitchPoint(_Strict):
+    t: Time
+    theta: AngleAny
+
+
+class AltitudePoint(_Strict):
+    t: Time
+    h: Altitude
+
+
+class Trajectory(_Strict):
+    pitch_program: list[PitchPoint] = Field(min_length=1, description="θ_ref(t)")
+    altitude: list[AltitudePoint] = Field(min_length=1, description="h(t)")
+
+
+class GainRow(_Strict):
+    t: Time
+    K_p: GainP
+    K_i: GainI
+    K_d: GainD
+
+
+class LqrWeights(_Strict):
+    """Diagonal LQR weights on (θ error in rad, q in rad/s, ∫error in rad·s) and on β (rad)."""
+
+    attitude: float = Field(gt=0, allow_inf_nan=False)
+    rate: float = Field(ge=0, allow_inf_nan=False)
+    integral: float = Field(gt=0, allow_inf_nan=False)
+    nozzle: float = Field(gt=0, allow_inf_nan=False)
+    times: list[Time] | None = Field(
+        None, description="Schedule points; omitted: the vehicle table's times")
+
+
+class Controller(_Strict):
+    gains: list[GainRow] | None = None
+    lqr: LqrWeights | None = None
+
+    @model_validator(mode="after")
+    def _one_design(self) -> Controller:
+        if (self.gains is None) == (self.lqr is None):
+            raise PydanticCustomError(
+                "invalid_value", "give either 'gains' (a table) or 'lqr' (weights), not both")
+        if self.gains is not None and not self.gains:
+            raise PydanticCustomError("invalid_value", "'gains' needs at least one row")
+        return self
+
+
+class Actuator(_Strict):
+    model: Literal["ideal", "first_order", "second_order"] = "ideal"
+    beta_max: PositiveAngle = Field(description="Nozzle saturation ±β_max (Section 4.3)")
+    bandwidth: Bandwidth | None = Field(
+        None, description="Corner frequency (first order) or natural frequency (second order)")
+    damping: float | None = Field(None, ge=0, allow_inf_nan=False)
+    delay: Delay | None = None
+    rate_limit: RateLimit | None = Field(
+        None, description="Slew-rate limit; re-runs step 4 to show how it shrinks the margin")
+
+    @model_validator(mode="after")
+    def _dynamics(self) -> Actuator:
+        if self.model != "ideal" and self.bandwidth is None:
+            raise PydanticCustomError("missing", f"a {self.model} actuator needs 'bandwidth'")
+        if self.model == "second_order" and self.damping is None:
+            raise PydanticCustomError("missing", "a second_order actuator needs 'damping'")
+        return self
+
+
+class WindPoint(_Strict):
+    h: Altitude | None = None
+    t: Time | None = None
+    speed: SignedSpeed
+
+    @model_validator(mode="after")
+    def _axis(self) -> WindPoint:
+        if (self.h is None) == (self.t is None):
+            raise PydanticCustomError("invalid_value",
+                                      "give the row's altitude 'h' or its time 't' (one)")
+        return self
+
+
+class WindCsv(_Strict):
+    file: StrictStr = Field(description="CSV path, relative to the analysis file")
+    axis_column: StrictStr = Field(description="Column of altitude (or time, see 'axis')")
+    speed_column: StrictStr
+    axis: Literal["altitude", "time"] = "altitude"
+    axis_unit: StrictStr = "m"
+    speed_unit: StrictStr = "m/s"
+
+
+class SyntheticWind(_Strict):
+    """The design-shape profile of the domain notes: build-up, plateau, 1 - cos decay."""
+
+    peak: SignedSpeed = Field(description="Plateau speed A (signed, pitch plane)")
+    build_up_altitude: PositiveLength = Field(description="H_l, top of the build-up")
+    decay_start: PositiveLength = Field(description="Top of the plateau")
+    decay_end: PositiveLength = Field(description="H_f, where the wind reaches zero")
+
+    @model_validator(mode="after")
+    def _ordered(self) -> SyntheticWind:
+        if not (self.build_up_altitude.value <= self.decay_start.value
+                < self.decay_end.value):
+            raise PydanticCustomError(
+                "invalid_value", "need build_up_altitude <= decay_start < decay_end")
+        return self
+
+
+class Gust(_Strict):
+    """A discrete 1 - cos gust (quasi-square wave, NASA-HDBK-1001 style)."""
+
+    amplitude: SignedSpeed
+    altitude: Altitude = Field(description="Where the gust's leading ramp starts")
+    ramp: PositiveLength
+    plateau: LengthNonNegative
+
+
+class WindProfileSpec(_Strict):
+    synthetic: SyntheticWind | None = None
+    table: list[WindPoint] | None = None
+    csv: WindCsv | None = None
+
+    @model_validator(mode="after")
+    def _one_source(self) -> WindProfileSpec:
+        given = [name for name in ("synthetic", "table", "csv") if getattr(self, name)]
+        if len(given) != 1:
+            raise PydanticCustomError(
+                "invalid_value", "give exactly one of 'synthetic', 'table' or 'csv'")
+        return self
+
+
+class Wind(_Strict):
+    profile: WindProfileSpec
+    gust: Gust | None = None
+    factor: float = Field(1.0, gt=0, allow_inf_nan=False,
+                          description="Multiplying factor of step 2")
+
+
+class Simulation(_Strict):
+    start: Time
+    end: Time
+    step: Step = Field(description="Fixed integration step")
+
+    @model_validator(mode="after")
+    def _window(self) -> Simulation:
+        if not self.end.value > self.start.value:
+            raise PydanticCustomError("invalid_value", "'end' must be after 'start'")
+        if self.step.value > (self.end.value - self.start.value) / 10:
+            raise PydanticCustomError("invalid_value",
+                                      "'step' must be at most a tenth of the window")
+        if (self.end.value - self.start.value) / self.step.value > 5e6:
+            raise PydanticCustomError("invalid_value", "more than 5 million steps; "
+                                      "enlarge 'step' or shorten the window")
+        return self
+
+
+class Search(_Strict):
+    min: float = Field(ge=0, allow_inf_nan=False)
+    max: float = Field(gt=0, allow_inf_nan=False)
+    resolution: float = Field(gt=0, allow_inf_nan=False)
+    scan_step: float = Field(0.25, gt=0, allow_inf_nan=False,
+                             description="Coarse scan before bisection (finds the first "
+                                         "crossing, not any crossing)")
+
+    @model_validator(mode="after")
+    def _range(self) -> Search:
+        if not self.max > self.min:
+            raise PydanticCustomError("invalid_value", "'max' must be greater than 'min'")
+        return self
+
+
+class Margins(_Strict):
+    slew_rate_factor: float = Field(1.0, ge=1, allow_inf_nan=False,
+                                    description="Margin of safety on ω_SR (and so on D_P)")
+    uncertainty_factor: float = Field(1.0, ge=1, allow_inf_nan=False,
+                                      description="Model uncertainty factor on ω_SR")
+
+
+class Criteria(_Strict):
+    attitude_error_limit: PositiveAngle = Field(
+        description="Loss of control: |θ - θ_ref| above this at any time")
+    wind_factor_search: Search
+    margins: Margins = Margins()
+
+
+class AnalysisSpec(_Strict):
+    analysis: StrictStr = Field(description="Title")
+    description: StrictStr | None = None
+    vehicle: Vehicle
+    trajectory: Trajectory
+    controller: Controller
+    actuator: Actuator
+    wind: Wind
+    simulation: Simulation
+    criteria: Criteria
+
+
+def load_spec(path: Path | str, display: str | None = None) -> tuple[AnalysisSpec, LoadedYaml]:
+    """Read and validate an analysis file; raise ``SourceError`` on the first defect."""
+    loaded = read_yaml(path, display=display)
+    if not isinstance(loaded.data, dict):
+        raise SourceError(loaded.file, "an analysis file is a mapping with 'analysis:', "
+                          "'vehicle:', 'trajectory:', ...", loaded.position(()))
+    try:
+        spec = AnalysisSpec.model_validate(loaded.data)
+    except ValidationError as exc:
+        raise _source_error(exc, loaded) from None
+    check_tables(spec, loaded)
+    return spec, loaded
+
+
+def _source_error(exc: ValidationError, loaded: LoadedYaml) -> SourceError:
+    error = exc.errors()[0]
+    loc = tuple(error["loc"])
+    where = ".".join(str(part) for part in loc)
+    kind = error["type"]
+    message = error["msg"]
+    if kind == "extra_forbidden":
+        name = str(loc[-1])
+        model = _model_at(loc[:-1])
+        known = tuple(model.model_fields) if model is not None else ()
+        close = difflib.get_close_matches(name, known, n=1)
+        message = f"unknown field '{where}'" + (
+            f"; did you mean '{close[0]}'?" if close else
+            (f"; known fields: {', '.join(known)}" if known else ""))
+    elif kind == "missing":
+        message = f"missing field '{where}'; add it"
+    else:
+        message = f"{where}: {message[0].lower()}{message[1:]}" if where else message
+    position = loaded.position(loc) or Position(1, 1)
+    return SourceError(loaded.file, message, position)
+
+
+def _model_at(loc: tuple[Any, ...]) -> type[BaseModel] | None:
+    """The pydantic model class at ``loc`` (list indices skipped), for field suggestions."""
+    model: Any = AnalysisSpec
+    for part in loc:
+        if isinstance(part, int):
+            continue
+        info = model.model_fields.get(part) if model is not None else None
+        if info is None:
+            return None
+        model = _inner_model(info.annotation)
+    return model if isinstance(model, type) and issubclass(model, BaseModel) else None
+
+
+def _inner_model(annotation: Any) -> Any:
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    for arg in getattr(annotation, "__args__", ()):
+        found = _inner_model(arg)
+        if found is not None:
+            return found
+    return None
+
+
+def _check_times(rows: list[Any], key: str, loaded: LoadedYaml, path: PathKey,
+                 unit: str = "s") -> None:
+    previous: float | None = None
+    for index, row in enumerate(rows):
+        value: Quantity | None = getattr(row, key)
+        if value is None:
+            continue
+        if previous is not None and not value.value > previous:
+            what = "duplicate" if value.value == previous else "out of order"
+            raise SourceError(
+                loaded.file,
+                f"{'.'.join(map(str, path))}[{index}].{key}: {what} ({value} after "
+                f"{previous:g} {unit}); rows must be sorted by strictly increasing {key}",
+                loaded.position((*path, index, key)))
+        previous = value.value
+
+
+def check_tables(spec: AnalysisSpec, loaded: LoadedYaml) -> None:
+    """Every table's abscissa strictly increasing; wind tables on one axis only."""
+    _check_times(spec.vehicle.table, "t", loaded, ("vehicle", "table"))
+    _check_times(spec.trajectory.pitch_program, "t", loaded, ("trajectory", "pitch_program"))
+    _check_times(spec.trajectory.altitude, "t", loaded, ("trajectory", "altitude"))
+    if spec.controller.gains is not None:
+        _check_times(spec.controller.gains, "t", loaded, ("controller", "gains"))
+    if spec.controller.lqr is not None and spec.controller.lqr.times is not None:
+        times = spec.controller.lqr.times
+        for index in range(1, len(times)):
+            if not times[index].value > times[index - 1].value:
+                raise SourceError(loaded.file, f"controller.lqr.times[{index}]: times must be "
+                                  "strictly increasing",
+                                  loaded.position(("controller", "lqr", "times", index)))
+    table = spec.wind.profile.table
+    if table is not None:
+        axis = "h" if table[0].h is not None else "t"
+        for index, row in enumerate(table):
+            if getattr(row, axis) is None:
+                raise SourceError(
+                    loaded.file, f"wind.profile.table[{index}]: every row must use '{axis}' "
+                    "like the first row", loaded.position(("wind", "profile", "table", index)))
+        _check_times(table, axis, loaded, ("wind", "profile", "table"),
+                     "m" if axis == "h" else "s")
+    search = spec.criteria.wind_factor_search
+    if not search.resolution < search.max - search.min:
+        raise SourceError(loaded.file, "criteria.wind_factor_search.resolution must be "
+                          "smaller than the search range",
+                          loaded.position(("criteria", "wind_factor_search", "resolution")))
+    if not math.isfinite(spec.actuator.beta_max.value):
+        raise SourceError(loaded.file, "actuator.beta_max must be finite",
+                          loaded.position(("actuator", "beta_max")))

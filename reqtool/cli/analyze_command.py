@@ -1,0 +1,50 @@
+"""``reqtool analyze``: the six-step derivation of TVC requirements (paper Section 4)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+FORMATS = ("text", "json")
+
+
+def register(subparsers: Any) -> None:
+    parser = subparsers.add_parser(
+        "analyze", help="simulate the pitch loop and derive ω_SR and D_P (six steps)",
+        description="Run the six steps of the reference paper's Section 4 on an analysis "
+                    "file: simulate without and with wind, apply the saturation, find the "
+                    "critical and loss-of-control wind factors, the required slew rate and "
+                    "the design point. Writes CSV time series and SVG plots. Exit 0: done; "
+                    "2: bad input or a numerical failure.")
+    parser.add_argument("path", metavar="ANALYSIS", help="analysis file, e.g. analyses/vls1.yaml")
+    parser.add_argument("--format", choices=FORMATS, default="text",
+                        help="output format (default: text)")
+    parser.add_argument("--out", metavar="DIR", default="out",
+                        help="directory for CSV time series and SVG plots (default: out/)")
+    parser.add_argument("--no-plots", action="store_true", help="write CSV only, no SVG")
+    parser.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from reqtool.analyze import run_analysis
+    from reqtool.analyze.outputs import json_text, steps_table, write_outputs
+    from reqtool.load.diagnostics import SourceError
+
+    result = run_analysis(args.path)
+    try:
+        text = json_text(result, []) if args.format == "json" else steps_table(result)
+    except ValueError as exc:  # a non-finite number: never print NaN
+        raise SourceError(result.file, f"the analysis produced a non-finite result ({exc}); "
+                          "check the coefficients and the simulation step") from None
+    try:
+        files = write_outputs(result, Path(args.out), plots=not args.no_plots)
+    except OSError as exc:
+        raise SourceError(args.out, f"cannot write outputs: {exc.strerror or exc}") from None
+    if args.format == "json":
+        text = json_text(result, files)
+    else:
+        text += f"\n  wrote {len(files)} files under {args.out}/"
+    sys.stdout.write(text + "\n")
+    return 0

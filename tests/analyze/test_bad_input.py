@@ -1,0 +1,128 @@
+"""Every bad-input path of issue 3 gives one line `file:line:col: message`, exit 2."""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from tests.analyze.helpers import vls1_data, write_variant
+
+LOCATION = re.compile(r"^(?P<file>[^:]+):(?P<line>\d+):(?P<col>\d+): (?P<message>.+)$")
+
+
+def _error(cli: Callable[..., tuple[int, str, str]], path: Path, tmp_path: Path,
+           ) -> tuple[str, int]:
+    status, out, err = cli("analyze", str(path), "--out", str(tmp_path / "out"))
+    assert status == 2, (out, err)
+    assert "Traceback" not in err and "nan" not in out.lower()
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    match = LOCATION.match(lines[0])
+    assert match is not None, lines[0]
+    assert match["file"] == str(path)
+    return match["message"], int(match["line"])
+
+
+def _line_of(path: Path, needle: str, after: int = 0) -> int:
+    for number, line in enumerate(path.read_text(encoding="utf-8").splitlines(), start=1):
+        if number > after and needle in line:
+            return number
+    raise AssertionError(needle)
+
+
+def test_unstable_closed_loop(cli: Any, tmp_path: Path) -> None:
+    data = vls1_data()
+    for row in data["controller"]["gains"]:
+        row["K_p"] = "0.1 deg/deg"
+    path = write_variant(tmp_path, data)
+    message, line = _error(cli, path, tmp_path)
+    assert "closed loop is unstable at t =" in message and "controller.gains[" in message
+    assert "raise K_p" in message
+    assert line == _line_of(path, "gains:") + 1
+
+
+@pytest.mark.parametrize("what", ["unsorted", "duplicate"])
+def test_table_times_unsorted_or_duplicate(cli: Any, tmp_path: Path, what: str) -> None:
+    data = vls1_data()
+    table = data["vehicle"]["table"]
+    table[2]["t"] = table[0]["t"] if what == "unsorted" else table[1]["t"]
+    path = write_variant(tmp_path, data)
+    message, _ = _error(cli, path, tmp_path)
+    expected = "out of order" if what == "unsorted" else "duplicate"
+    assert f"vehicle.table[2].t: {expected}" in message
+    assert "strictly increasing" in message
+
+
+def test_wind_csv_missing_column(cli: Any, tmp_path: Path) -> None:
+    (tmp_path / "wind.csv").write_text("h_m,speed\n0,0\n5000,10\n", encoding="utf-8")
+    data = vls1_data()
+    data["wind"]["profile"] = {"csv": {"file": "wind.csv", "axis_column": "h_m",
+                                       "speed_column": "v_m_s"}}
+    data["wind"].pop("gust", None)
+    path = write_variant(tmp_path, data)
+    status, _, err = cli("analyze", str(path), "--out", str(tmp_path / "out"))
+    assert status == 2 and "Traceback" not in err
+    assert err.strip().startswith(f"{tmp_path / 'wind.csv'}:1:1: no column 'v_m_s'")
+    assert "wind.profile.csv.speed_column" in err and "h_m, speed" in err
+
+
+@pytest.mark.parametrize(("field", "value", "expected"), [
+    ("u", "-334 m/s", "must be greater than zero"),
+    ("mu_beta", "-8.2 1/s^2", "must be greater than zero"),
+    ("Z_alpha", "-11 m/s^2/rad", "must not be negative"),
+    ("mu_alpha", "nan 1/s^2", "not a finite number"),
+    ("mu_q", ".nan", "no unit"),
+])
+def test_negative_or_nan_coefficient(cli: Any, tmp_path: Path, field: str, value: str,
+                                     expected: str) -> None:
+    data = vls1_data()
+    data["vehicle"]["table"][1][field] = float("nan") if value == ".nan" else value
+    path = write_variant(tmp_path, data)
+    message, _ = _error(cli, path, tmp_path)
+    assert message.startswith(f"vehicle.table.1.{field}: ") and expected in message
+
+
+def test_search_range_brackets_nothing(cli: Any, tmp_path: Path) -> None:
+    data = vls1_data()
+    data["criteria"]["wind_factor_search"]["max"] = 1.5
+    path = write_variant(tmp_path, data)
+    message, line = _error(cli, path, tmp_path)
+    assert message.startswith("criteria.wind_factor_search.max: the search range brackets "
+                              "nothing")
+    assert line == _line_of(path, "max: 1.5")
+    data["criteria"]["wind_factor_search"].update({"min": 20.0, "max": 30.0})
+    path = write_variant(tmp_path, data)
+    message, _ = _error(cli, path, tmp_path)
+    assert "criteria.wind_factor_search.min: the search range brackets nothing" in message
+
+
+def test_blow_up_reports_the_time(cli: Any, tmp_path: Path) -> None:
+    data = vls1_data()
+    data["actuator"].update({"model": "second_order", "bandwidth": "11 Hz", "damping": 0.7})
+    data["simulation"]["step"] = "60 ms"  # ω_n·dt = 4.1: outside RK4's stability region
+    path = write_variant(tmp_path, data)
+    message, line = _error(cli, path, tmp_path)
+    assert re.match(r"simulation\.step: the simulation blew up at t = \d+\.\d{3} s", message)
+    assert "reduce the step" in message
+    assert line == _line_of(path, "step: 60 ms")
+
+
+def test_unknown_field_and_missing_field(cli: Any, tmp_path: Path) -> None:
+    data = vls1_data()
+    data["actuator"]["betamax"] = data["actuator"].pop("beta_max")
+    path = write_variant(tmp_path, data)
+    message, _ = _error(cli, path, tmp_path)
+    assert message == "missing field 'actuator.beta_max'; add it" or "betamax" in message
+
+
+def test_unit_mismatch_names_the_field(cli: Any, tmp_path: Path) -> None:
+    data = vls1_data()
+    data["actuator"]["beta_max"] = "3 deg/s"
+    path = write_variant(tmp_path, data)
+    message, line = _error(cli, path, tmp_path)
+    assert message.startswith("actuator.beta_max: ") and "angle" in message
+    assert line == _line_of(path, "beta_max:")

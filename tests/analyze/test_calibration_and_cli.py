@@ -1,0 +1,111 @@
+"""The calibrated VLS-1 dataset reproduces the paper's Section 4; the CLI's outputs."""
+
+from __future__ import annotations
+
+import json
+import math
+import shutil
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from reqtool.analyze import load_analysis, run_analysis
+from tests.analyze.helpers import VLS1, vls1_data, write_variant
+
+# Published outcome (Wekerle et al., Section 4) and the tolerance this dataset is held to.
+TARGETS = {
+    "nominal_max_deflection_deg": (0.4, 0.02),
+    "wind_max_deflection_deg": (0.78, 0.03),
+    "critical_wind_factor": (4.3, 0.1),
+    "loss_of_control_wind_factor": (4.7, 0.1),
+    "required_slew_rate_deg_s": (2.5, 0.1),
+    "design_point_hz": (0.13, 0.006),
+}
+
+
+@pytest.fixture(scope="module")
+def vls1() -> Any:
+    return run_analysis(VLS1)
+
+
+@pytest.mark.parametrize("name", list(TARGETS))
+def test_calibrated_outputs_match_the_paper(vls1: Any, name: str) -> None:
+    target, tolerance = TARGETS[name]
+    value = getattr(vls1.steps, name)
+    assert abs(value - target) <= tolerance, f"{name} = {value}, paper {target} ± {tolerance}"
+
+
+def test_saturation_is_the_papers(vls1: Any) -> None:
+    assert vls1.steps.beta_max_deg == 3.0
+    assert vls1.steps.wind_control_holds
+
+
+def test_json_output_and_files(cli: Any, tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    status, text, err = cli("analyze", str(VLS1), "--format", "json", "--out", str(out))
+    assert status == 0, err
+    data = json.loads(text)
+    for key in TARGETS:
+        assert isinstance(data["steps"][key], float) and math.isfinite(data["steps"][key])
+    assert len(data["fingerprint"]) == 64
+    names = {Path(p).name for p in data["outputs"]}
+    for run in ("nominal", "wind", "critical", "loss"):
+        assert f"vls1_{run}.csv" in names
+    for plot in ("deflection", "attitude", "wind_profile", "slew_rate"):
+        assert f"vls1_{plot}.svg" in names
+        assert (out / f"vls1_{plot}.svg").read_text().lstrip().startswith("<?xml")
+    header = (out / "vls1_critical.csv").read_text().splitlines()[0]
+    assert header.startswith("t_s,beta_deg,beta_cmd_deg,beta_rate_deg_s,theta_ref_deg")
+    assert not list(out.glob(".*"))  # no temporary files left behind
+
+
+def test_text_table(cli: Any, tmp_path: Path) -> None:
+    status, text, _ = cli("analyze", str(VLS1), "--out", str(tmp_path), "--no-plots")
+    assert status == 0
+    assert "design point D_P" in text and " Hz" in text and "°/s" in text
+    assert "nan" not in text.lower()
+
+
+def test_fingerprint_covers_the_wind_file(tmp_path: Path) -> None:
+    data = vls1_data()
+    data["wind"] = {"profile": {"csv": {"file": "wind.csv", "axis_column": "h_km",
+                                        "speed_column": "v", "axis_unit": "km"}},
+                    "factor": 1.0}
+    path = write_variant(tmp_path, data)
+    (tmp_path / "wind.csv").write_text("h_km,v\n0,0\n2,8\n17,8\n20,0\n", encoding="utf-8")
+    first = load_analysis(path)
+    (tmp_path / "wind.csv").write_text("h_km,v\n0,0\n2,9\n17,9\n20,0\n", encoding="utf-8")
+    second = load_analysis(path)
+    assert first.fingerprint != second.fingerprint
+    assert second.model.wind.speed(  # km converted, linear interpolation
+        __import__("numpy").array([1000.0]), __import__("numpy").array([0.0]))[0] == 4.5
+
+
+def test_lqr_designed_gains(tmp_path: Path) -> None:
+    data = vls1_data()
+    data["controller"] = {"lqr": {"attitude": 1.0, "rate": 0.1, "integral": 0.1,
+                                  "nozzle": 1.0}}
+    result = run_analysis(write_variant(tmp_path, data))
+    gains = result.model.gains_designed
+    assert len(gains) == len(data["vehicle"]["table"])
+    assert all(kp > 0 and ki > 0 and kd > 0 for _, kp, ki, kd in gains)
+    assert math.isfinite(result.steps.design_point_hz)
+
+
+def test_rate_limit_shrinks_the_margin(tmp_path: Path, vls1: Any) -> None:
+    data = vls1_data()
+    data["actuator"]["rate_limit"] = "1.5 deg/s"  # below the required slew rate
+    result = run_analysis(write_variant(tmp_path, data))
+    s = result.steps
+    assert s.rate_limit_deg_s == pytest.approx(1.5)
+    assert s.rate_limited_loss_of_control_wind_factor is not None
+    assert s.rate_limited_loss_of_control_wind_factor < s.loss_of_control_wind_factor
+    assert s.critical_wind_factor == vls1.steps.critical_wind_factor
+
+
+def test_output_dir_is_created(cli: Any, tmp_path: Path) -> None:
+    target = tmp_path / "deep" / "dir"
+    status, _, _ = cli("analyze", str(VLS1), "--out", str(target), "--no-plots")
+    assert status == 0 and (target / "vls1_nominal.csv").exists()
+    shutil.rmtree(target)

@@ -1,0 +1,108 @@
+"""Physics checks of issue 3 on the VLS-1 model and the six steps."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from reqtool.analyze import load_analysis, run_analysis
+from reqtool.analyze.six_steps import _Context, find_critical_wind_factor
+from reqtool.physics import pitch_loop as pl
+from reqtool.physics.envelope import design_point
+from tests.analyze.helpers import VLS1, vls1_data, write_variant
+
+
+@pytest.fixture(scope="module")
+def vls1() -> Any:
+    return run_analysis(VLS1)
+
+
+def test_wind_off_beta_follows_the_reference_demand_only(tmp_path: Path) -> None:
+    data = vls1_data()
+    base = load_analysis(VLS1).model.run(0.0, saturate=False, record=True)
+    # a different wind profile changes nothing when the wind is off
+    data["wind"]["profile"]["synthetic"]["peak"] = "40 m/s"
+    data["wind"].pop("gust", None)
+    other = load_analysis(write_variant(tmp_path, data)).model.run(0.0, saturate=False,
+                                                                     record=True)
+    assert base.series is not None and other.series is not None
+    assert np.array_equal(base.series[:, pl.OUT_BETA], other.series[:, pl.OUT_BETA])
+    assert np.max(np.abs(base.series[:, pl.OUT_BETA])) > 0  # the pitch program demands β
+    # no demand (flat pitch program, vertical flight: sin θ_0 = 0) -> no deflection at all
+    data["trajectory"]["pitch_program"] = [{"t": "0 s", "theta": "0 deg"}]
+    flat = load_analysis(write_variant(tmp_path, data, "flat.yaml")).model.run(
+        0.0, saturate=False, record=True)
+    assert flat.series is not None and np.all(flat.series[:, pl.OUT_BETA] == 0.0)
+    windy = load_analysis(write_variant(tmp_path, data, "flat.yaml")).model.run(
+        1.0, saturate=False)
+    assert windy.max_beta_deg > 0.1
+
+
+def test_unsaturated_wind_part_scales_linearly(vls1: Any) -> None:
+    model = vls1.model
+    nominal = model.run(0.0, saturate=False, record=True).series
+    parts = []
+    for factor in (0.5, 1.0, 3.0, 7.0):
+        series = model.run(factor, saturate=False, record=True).series
+        parts.append((series[:, pl.OUT_BETA] - nominal[:, pl.OUT_BETA]) / factor)
+    scale = np.max(np.abs(parts[0]))
+    for part in parts[1:]:
+        assert np.max(np.abs(part - parts[0])) < 1e-9 * scale
+
+
+def test_saturation_breaks_linearity(vls1: Any) -> None:
+    model = vls1.model
+    factor = vls1.steps.critical_wind_factor * 1.05
+    assert model.run(factor).max_beta_deg == pytest.approx(vls1.steps.beta_max_deg)
+    assert model.run(factor, saturate=False).max_beta_deg > vls1.steps.beta_max_deg
+
+
+def test_raising_beta_max_raises_the_critical_factor(vls1: Any) -> None:
+    factors = []
+    for beta_max_deg in (2.5, 3.0, 3.5):
+        model = dataclasses.replace(vls1.model, beta_max=math.radians(beta_max_deg))
+        ctx = _Context(load_analysis(VLS1).spec, load_analysis(VLS1).source, model)
+        factors.append(find_critical_wind_factor(ctx))
+    assert factors[0] < factors[1] < factors[2]
+    assert factors[1] == pytest.approx(vls1.steps.critical_wind_factor)
+
+
+def test_design_point_is_eq16_exactly(vls1: Any) -> None:
+    s = vls1.steps
+    assert s.design_point_hz == s.required_slew_rate_deg_s / (2 * math.pi * s.beta_max_deg)
+    assert s.design_point_hz == design_point(s.required_slew_rate_deg_s, s.beta_max_deg)
+    assert s.design_point_with_margins_hz == pytest.approx(
+        s.design_point_hz * s.slew_rate_margin_factor, rel=1e-12)
+
+
+def test_slew_rate_is_the_derivative_of_beta_at_the_critical_factor(vls1: Any) -> None:
+    run = vls1.runs["critical"]
+    rate = np.abs(np.diff(np.degrees(run.series[:, pl.OUT_BETA]))) / vls1.model.dt
+    assert vls1.steps.required_slew_rate_deg_s == pytest.approx(rate.max(), rel=1e-9)
+    assert run.max_beta_deg == pytest.approx(vls1.steps.beta_max_deg, abs=1e-12)
+
+
+def test_loss_of_control_is_detected_not_assumed(vls1: Any) -> None:
+    s = vls1.steps
+    model = dataclasses.replace(vls1.model, error_limit=math.radians(90.0))
+    above = model.run(s.loss_of_control_wind_factor + s.factor_resolution, record=True)
+    assert above.series is not None
+    error = np.degrees(np.abs(above.series[:, pl.OUT_ERROR]))
+    stated = math.degrees(vls1.model.error_limit)
+    assert error.max() > stated, "the run above the loss factor must leave the reference"
+    assert error.max() > 3 * stated  # it diverges, it does not just touch the limit
+    below = vls1.model.run(s.loss_of_control_wind_factor - s.factor_resolution)
+    assert not below.lost_control and below.max_error_deg <= stated
+    assert vls1.runs["loss"].lost_control
+
+
+def test_wind_control_holds_and_critical_below_loss(vls1: Any) -> None:
+    s = vls1.steps
+    assert s.wind_control_holds
+    assert s.nominal_max_deflection_deg < s.wind_max_deflection_deg < s.beta_max_deg
+    assert s.critical_wind_factor < s.loss_of_control_wind_factor
