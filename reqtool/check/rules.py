@@ -90,6 +90,40 @@ _RULES = (
     Rule("derivation-cycle", Severity.ERROR,
          "Requirements derive from each other in a circle.",
          "`derived_from` links form a hierarchy; a cycle (A from B, B from A) has no root."),
+    Rule("unknown-artifact", Severity.ERROR,
+         "A verification link names a file that does not exist, or of an unknown type.",
+         "`verified_by` artifacts are project-relative paths of analysis files (.yaml) or "
+         "test-evidence files (.csv). Checked by `reqtool verify`."),
+    Rule("invalid-artifact", Severity.ERROR,
+         "A linked analysis or evidence file cannot be used.",
+         "The analysis file failed to validate or to run, or the evidence CSV has a missing "
+         "column or a non-numeric cell; the finding quotes the file's own message with its "
+         "line and column."),
+    Rule("unknown-result", Severity.ERROR,
+         "A verification link names a result its artifact does not give.",
+         "Analysis links name one of the analysis's numeric results (the finding lists them); "
+         "test links are matched by requirement kind, or name a measured value."),
+    Rule("invalid-criterion", Severity.ERROR,
+         "An acceptance criterion cannot be parsed or evaluated.",
+         "Criteria read `<field> <op> <right side>`: a field of the requirement, one of "
+         ">=, <=, >, <, and `result`, `result * k` or a quantity, e.g. `min >= result * 1.2`."),
+    Rule("criterion-unit-mismatch", Severity.ERROR,
+         "A criterion compares quantities of different units.",
+         "A result's unit comes from its name (`_deg_s`, `_deg`, `_hz`, `_s`, `_percent`); "
+         "comparing a slew rate with a frequency is refused rather than computed."),
+    Rule("link-outside-project", Severity.ERROR,
+         "A verification artifact path leaves the project folder.",
+         "Artifacts must live inside the project: absolute paths, `..` and symbolic links "
+         "out of it are refused, so a document cannot make reqtool read `/etc/passwd`."),
+    Rule("orphan-requirement", Severity.WARNING,
+         "A requirement outside the derivation hierarchy.",
+         "In a document that uses `derived_from`, a requirement with neither a parent nor a "
+         "child is reported; top-level requirements (kind `controllability` or tag `system`) "
+         "are parents by nature and are not orphans."),
+    Rule("childless-parent", Severity.WARNING,
+         "A top-level requirement that no requirement derives from.",
+         "A top-level requirement (kind `controllability` or tag `system`) is covered only "
+         "through the requirements derived from it; with none, it is not covered."),
     Rule("design-point", Severity.INFO,
          "The document's design point D_P (Eq. 4).",
          "D_P = ω_SR / (2π β_max) is the corner of the working envelope: the highest "

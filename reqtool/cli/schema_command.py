@@ -16,8 +16,8 @@ def register(subparsers: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from reqtool.atomic_write import write_atomic
     from reqtool.load.schema import document_schema
-    from reqtool.report.atomic import write_atomic
 
     text = json.dumps(document_schema(), indent=2, ensure_ascii=False) + "\n"
     if args.output:

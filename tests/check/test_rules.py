@@ -97,7 +97,12 @@ def test_rule_fires_on_its_defect(rule: str, write: Callable[[str, str], Path]) 
 
 
 def test_every_rule_is_tested_or_informational() -> None:
-    covered = set(CASES) | {"missing-parameter", "design-point", "bandwidth-reach"}
+    from tests.verify.test_verify import LINKS
+
+    verify_rules = {rule for _, rule, _ in LINKS.values()} | {"orphan-requirement",
+                                                              "childless-parent"}
+    covered = set(CASES) | verify_rules | {"missing-parameter", "design-point",
+                                           "bandwidth-reach"}
     assert covered == set(RULES)
 
 

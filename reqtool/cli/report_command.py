@@ -1,0 +1,40 @@
+"""``reqtool report``: write the HTML report and the Excel traceability workbook."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Any
+
+
+def register(subparsers: Any) -> None:
+    from reqtool.cli.verify_command import add_common
+
+    parser = subparsers.add_parser(
+        "report", help="write out/report.html and out/traceability.xlsx",
+        description="Verify (analyses from the cache when their inputs are unchanged) and "
+                    "write the reports atomically.")
+    add_common(parser)
+    parser.add_argument("-o", "--output", metavar="DIR", default=None,
+                        help="output folder (default: the config's output, out/)")
+    parser.add_argument("--format", action="append", choices=("html", "xlsx", "json"),
+                        help="formats to write (repeatable; default: html and xlsx)")
+    parser.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from reqtool.report.writer import write_reports
+    from reqtool.verify.runner import verify_project
+
+    result = verify_project(args.paths or None, config_file=args.config,
+                            plots=not args.no_plots)
+    for error in result.check.errors:
+        print(str(error), file=sys.stderr)
+    config = result.check.config
+    folder = Path(args.output) if args.output else config.root / config.output
+    formats = tuple(dict.fromkeys(args.format or ["html", "xlsx"]))
+    for path in write_reports(result, folder, formats):
+        print(f"wrote {path}")
+    return result.exit_status

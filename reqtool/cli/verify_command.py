@@ -1,0 +1,84 @@
+"""``reqtool verify``: verdicts for every requirement from analyses and test evidence."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Any
+
+
+def register(subparsers: Any) -> None:
+    parser = subparsers.add_parser(
+        "verify", help="verify requirements against analyses and test evidence",
+        description="Check the documents, run the linked analyses (cached under out/cache) "
+                    "and evaluate the linked test evidence, and give every requirement a "
+                    "verdict: verified, failed, not verified or suspect. Exit 0: nothing "
+                    "failed or suspect; 1: a failed or suspect verdict or an error finding; "
+                    "2: unreadable input or bad usage.")
+    add_common(parser)
+    parser.add_argument("--report", metavar="DIR",
+                        help="also write report.html and traceability.xlsx into DIR")
+    parser.add_argument("--accept", action="store_true",
+                        help="record the current verdicts and fingerprints as re-verified "
+                             "(verified.json); clears suspect links")
+    parser.add_argument("--format", choices=("text", "json"), default="text")
+    parser.set_defaults(run=run)
+
+
+def add_common(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("paths", nargs="*", metavar="PATH",
+                        help="documents or folders (default: the config's `paths`)")
+    parser.add_argument("--config", metavar="FILE", help="reqtool.toml or pyproject.toml")
+    parser.add_argument("--no-plots", action="store_true",
+                        help="do not render analysis plots (faster first run)")
+
+
+def run(args: argparse.Namespace) -> int:
+    from reqtool.report.findings.text import format_finding
+    from reqtool.verify.runner import verify_project
+
+    result = verify_project(args.paths or None, config_file=args.config, accept=args.accept,
+                            plots=not args.no_plots)
+    for error in result.check.errors:
+        print(str(error), file=sys.stderr)
+    written: list[str] = []
+    if args.report:
+        from pathlib import Path
+
+        from reqtool.report.writer import write_reports
+
+        written = [str(p) for p in write_reports(result, Path(args.report))]
+    if args.format == "json":
+        from reqtool.report.json_report import render_json
+        from reqtool.report.report_data import build_report
+
+        sys.stdout.write(render_json(build_report(result)))
+        return result.exit_status
+    from reqtool.trace.matrix import build_matrix
+
+    matrix = build_matrix(result)
+    for finding in [*result.all_findings, *matrix.findings]:
+        if finding.severity.label != "info":
+            print(format_finding(finding))
+    width = max((len(v.id) for v in result.verdicts), default=10)
+    for verdict in result.verdicts:
+        print(f"{verdict.id:<{width}}  {verdict.verdict:<12}  {verdict.kind}")
+        if verdict.verdict in ("failed", "suspect"):
+            for link in verdict.links:
+                if link.status in ("fail", "error"):
+                    print(f"{'':<{width}}    {link.status}: {link.detail}")
+            for reason in verdict.suspect_reasons:
+                print(f"{'':<{width}}    suspect: {reason}; the fresh evaluation says "
+                      f"{verdict.computed} (reqtool verify --accept to re-verify)")
+    counts = result.counts()
+    print(f"{len(result.verdicts)} requirements: " + ", ".join(
+        f"{counts[name]} {name}" for name in ("verified", "failed", "not verified", "suspect")))
+    total = result.analyses_run + result.analyses_cached
+    if total:
+        note = " (inputs unchanged: nothing recomputed)" if not result.analyses_run else ""
+        print(f"analyses: {result.analyses_run} run, {result.analyses_cached} from cache{note}")
+    if args.accept:
+        print(f"accepted: verification record written to {result.baseline.path.name}")
+    for path in written:
+        print(f"wrote {path}")
+    return result.exit_status

@@ -1,0 +1,80 @@
+"""The working-envelope plot (the paper's Fig. 1) as deterministic SVG.
+
+For each document: the envelope β(f) = min(β_max, ω_SR / (2π f)) (Eq. 3 capped at β_max),
+its bandwidth points (at their amplitude, or marked at β_max when the amplitude is missing),
+its duty-cycle points and its design point D_P (Eq. 4).
+"""
+
+from __future__ import annotations
+
+import io
+from collections.abc import Sequence
+from typing import Any
+
+from reqtool.check.envelope_rules import DocumentSummary
+from reqtool.physics import envelope as eq
+
+
+def envelope_svg(documents: Sequence[DocumentSummary], title: str | None = None) -> str:
+    """SVG text of the working envelopes of ``documents`` (those with β_max and ω_SR)."""
+    from matplotlib import rcParams
+
+    rcParams["svg.hashsalt"] = "reqtool-envelope"
+    rcParams["svg.fonttype"] = "none"
+    buffer = io.StringIO()
+    envelope_figure(documents, title).savefig(buffer, format="svg", metadata={"Date": None})
+    return buffer.getvalue()
+
+
+def envelope_figure(documents: Sequence[DocumentSummary], title: str | None = None) -> Any:
+    """The matplotlib figure of the working envelopes (Agg backend, no pyplot state)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import numpy as np
+    from matplotlib.figure import Figure
+
+    figure = Figure(figsize=(8.5, 5.5))
+    axes = figure.subplots()
+    plotted = [d for d in documents if d.vector_angle_deg and d.slew_rate_deg_s]
+    colours = [f"C{i % 10}" for i in range(len(plotted))]
+    frequencies = np.logspace(-2, 2, 400)
+    for doc, colour in zip(plotted, colours, strict=True):
+        beta, rate = doc.vector_angle_deg, doc.slew_rate_deg_s
+        assert beta is not None and rate is not None
+        curve = np.minimum(beta, rate / (2 * np.pi * frequencies))
+        label = doc.document or doc.file
+        axes.plot(frequencies, curve, color=colour, label=label, linewidth=1.6)
+        dp = eq.design_point(rate, beta)
+        axes.plot([dp], [beta], marker="*", markersize=11, color=colour, linestyle="none")
+        for point in doc.bandwidths:
+            if point.amplitude_deg is not None:
+                axes.plot([point.frequency_hz], [point.amplitude_deg], marker="o",
+                          color=colour, markerfacecolor="none", linestyle="none")
+            else:
+                axes.plot([point.frequency_hz], [beta], marker="x", color=colour,
+                          linestyle="none")
+        for duty in doc.duty_points:
+            axes.plot([duty.frequency_hz], [duty.amplitude_deg], marker="s", color=colour,
+                      markerfacecolor="none", linestyle="none")
+    axes.set_xscale("log")
+    axes.set_yscale("log")
+    axes.set_xlim(1e-2, 1e2)
+    axes.set_ylim(1e-2, 10)
+    axes.set_xlabel("frequency f (Hz)")
+    axes.set_ylabel("vector angle amplitude β (deg)")
+    axes.set_title(title or "Actuator working envelopes (Fig. 1): β ≤ β_max, f ≤ ω_SR / (2π β)")
+    axes.grid(True, which="both", alpha=0.25)
+    from matplotlib.lines import Line2D
+
+    handles, _ = axes.get_legend_handles_labels()
+
+    handles += [Line2D([], [], marker="*", color="k", linestyle="none", label="design point D_P"),
+                Line2D([], [], marker="o", markerfacecolor="none", color="k", linestyle="none",
+                       label="bandwidth at its amplitude"),
+                Line2D([], [], marker="x", color="k", linestyle="none",
+                       label="bandwidth without amplitude (at β_max)"),
+                Line2D([], [], marker="s", markerfacecolor="none", color="k", linestyle="none",
+                       label="duty-cycle point")]
+    axes.legend(handles=handles, loc="lower left", fontsize=7.5)
+    return figure

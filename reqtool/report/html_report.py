@@ -1,0 +1,30 @@
+"""The HTML verification report: one self-contained file (no network), from jinja2 templates
+shipped in the package (``reqtool.templates``). All user text is escaped (autoescape)."""
+
+from __future__ import annotations
+
+from collections import Counter
+
+from reqtool.load.quantities import format_number
+from reqtool.report.envelope_plot import envelope_svg
+from reqtool.report.report_data import ReportData
+from reqtool.verify.runner import VERDICTS
+
+
+def render_html(data: ReportData, title: str = "reqtool project") -> str:
+    from importlib import resources
+
+    import jinja2
+
+    environment = jinja2.Environment(
+        loader=jinja2.FileSystemLoader(str(resources.files("reqtool.templates"))),
+        autoescape=True, undefined=jinja2.StrictUndefined, keep_trailing_newline=True)
+    template = environment.get_template("report.html.j2")
+    severity = Counter(f.severity.label for f in data.findings)
+    return template.render(
+        data=data, result=data.result, title=title, verdict_names=VERDICTS,
+        severity_counts={k: severity.get(k, 0) for k in ("error", "warning", "info")},
+        envelope_svg=envelope_svg(data.result.check.documents),
+        analyses=sorted(data.result.analyses.items()),
+        fmt=lambda value: format_number(float(value), 4),
+    )

@@ -1,0 +1,47 @@
+"""The verification report as JSON: verdicts, links with their numbers, matrix, coverage,
+analysis results and evidence."""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+from reqtool.report.findings.json_format import finding_dict
+from reqtool.report.report_data import ReportData
+
+
+def report_dict(data: ReportData) -> dict[str, Any]:
+    result, matrix = data.result, data.matrix
+    return {
+        "tool": "reqtool", "version": data.version, "generated": data.generated,
+        "summary": {**dict(matrix.counts), "requirements": len(result.verdicts),
+                    "analyses_run": result.analyses_run,
+                    "analyses_cached": result.analyses_cached,
+                    "exit_status": result.exit_status},
+        "requirements": [
+            {"id": v.id, "file": v.file, "kind": v.kind, "verdict": v.verdict,
+             "computed_verdict": v.computed, "suspect_reasons": v.suspect_reasons,
+             "fingerprint": v.fingerprint, "inputs": v.inputs, "parents": v.parents,
+             "children": v.children,
+             "links": [{"method": link.method, "artifact": link.artifact,
+                        "result": link.result, "criterion": link.criterion,
+                        "status": link.status, "detail": link.detail}
+                       for link in v.links]}
+            for v in result.verdicts
+        ],
+        "matrix": {"columns": matrix.columns,
+                   "rows": [{"requirement": r.requirement, "verdict": r.verdict,
+                             "cells": r.cells} for r in matrix.rows]},
+        "coverage": [{"parent": c.parent, "children": c.children,
+                      "verified_children": c.verified_children, "covered": c.covered}
+                     for c in matrix.coverage],
+        "analyses": {key: {"title": record.title, "fingerprint": record.fingerprint,
+                           "cached": record.cached, "steps": record.steps}
+                     for key, record in sorted(result.analyses.items())},
+        "evidence": data.evidence_rows,
+        "findings": [finding_dict(f) for f in data.findings],
+    }
+
+
+def render_json(data: ReportData) -> str:
+    return json.dumps(report_dict(data), indent=2, ensure_ascii=False, allow_nan=False) + "\n"

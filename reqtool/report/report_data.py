@@ -1,0 +1,95 @@
+"""What every verification report shows, computed once: the HTML, Excel and JSON writers
+render this same data."""
+
+from __future__ import annotations
+
+import os
+import time
+from dataclasses import dataclass, field
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+from reqtool import __version__
+from reqtool.load.diagnostics import Finding
+from reqtool.load.quantities import format_number
+from reqtool.trace.matrix import TraceabilityMatrix, build_matrix
+from reqtool.verify.criteria import result_kind
+from reqtool.verify.runner import VerificationResult
+
+
+@dataclass(slots=True)
+class ResultRow:
+    """One named analysis result with its unit."""
+
+    analysis: str
+    name: str
+    value: Any
+    unit: str
+    shown: str
+
+
+@dataclass(slots=True)
+class ReportData:
+    result: VerificationResult
+    matrix: TraceabilityMatrix
+    generated: str
+    findings: list[Finding]
+    analysis_rows: list[ResultRow] = field(default_factory=list)
+    evidence_rows: list[dict[str, Any]] = field(default_factory=list)
+    version: str = __version__
+
+
+def report_timestamp(inputs: list[Path]) -> str:
+    """``SOURCE_DATE_EPOCH`` when set, else the newest input's modification time (UTC):
+    the same inputs always give the same report."""
+    epoch = os.environ.get("SOURCE_DATE_EPOCH")
+    if epoch is not None and epoch.strip().isdigit():
+        seconds = float(epoch)
+    else:
+        seconds = max((p.stat().st_mtime for p in inputs if p.exists()), default=time.time())
+    return datetime.fromtimestamp(int(seconds), UTC).strftime("%Y-%m-%d %H:%M:%S UTC")
+
+
+def unit_of(name: str) -> str:
+    kind = result_kind(name)
+    return kind.canonical.replace("**2", "²") if kind else ""
+
+
+def build_report(result: VerificationResult) -> ReportData:
+    matrix = build_matrix(result)
+    root = result.check.config.root
+    inputs = [Path(f) for f in result.check.files]
+    inputs += [root / name for record in result.analyses.values() for name in record.inputs]
+    inputs += [root / name for name in result.evidence]
+    data = ReportData(result, matrix, report_timestamp(inputs),
+                      [*result.all_findings, *matrix.findings])
+    for key in sorted(result.analyses):
+        record = result.analyses[key]
+        for name in sorted(record.steps):
+            value = record.steps[name]
+            if isinstance(value, bool) or value is None:
+                shown = "—" if value is None else ("yes" if value else "no")
+            else:
+                shown = format_number(float(value), 4)
+            data.analysis_rows.append(ResultRow(key, name, value, unit_of(name), shown))
+    for key in sorted(result.evidence):
+        evidence = result.evidence[key]
+        for bw in evidence.bandwidths:
+            data.evidence_rows.append({
+                "file": key, "synthetic": evidence.synthetic,
+                "quantity": f"bandwidth at ±{format_number(bw.amplitude_deg, 4)}°",
+                "name": "gain_3db_hz", "value": bw.gain_3db_hz, "unit": "Hz",
+                "note": "" if bw.gain_3db_reached else "not reached: lower bound"})
+            if bw.phase_90_hz is not None:
+                data.evidence_rows.append({
+                    "file": key, "synthetic": evidence.synthetic,
+                    "quantity": f"−90° phase at ±{format_number(bw.amplitude_deg, 4)}°",
+                    "name": "phase_90_hz", "value": bw.phase_90_hz, "unit": "Hz",
+                    "note": "" if bw.phase_90_reached else "not reached: lower bound"})
+        for measured in evidence.values.values():
+            data.evidence_rows.append({
+                "file": key, "synthetic": evidence.synthetic, "quantity": measured.how,
+                "name": measured.name, "value": measured.value, "unit": measured.unit,
+                "note": ""})
+    return data

@@ -1,0 +1,1 @@
+"""Trace stage: the traceability matrix and parent -> child coverage of a verification."""

@@ -1,0 +1,197 @@
+"""Verification artifacts: analysis files (run once, cached by input fingerprint) and
+evidence files (read once per run), resolved strictly inside the project folder."""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from reqtool import __version__
+from reqtool.atomic_write import write_atomic
+from reqtool.load.diagnostics import SourceError
+from reqtool.verify.baseline import file_fingerprint
+from reqtool.verify.evidence import Evidence, read_evidence
+
+ANALYSIS_SUFFIXES = (".yaml", ".yml")
+EVIDENCE_SUFFIXES = (".csv",)
+
+
+class ArtifactError(ValueError):
+    """A link whose artifact cannot be used; ``code`` names the finding."""
+
+    def __init__(self, code: str, message: str) -> None:
+        self.code = code
+        super().__init__(message)
+
+
+def resolve_artifact(root: Path, name: str) -> Path:
+    """``name`` relative to the project root; refuse anything that leaves the project."""
+    candidate = Path(name)
+    if candidate.is_absolute() or ".." in candidate.parts:
+        raise ArtifactError("link-outside-project", f"artifact '{name}' leaves the project "
+                            "folder; give a path relative to the project root, inside it")
+    path = (root / candidate).resolve()
+    try:
+        path.relative_to(root.resolve())
+    except ValueError:
+        raise ArtifactError("link-outside-project", f"artifact '{name}' resolves outside the "
+                            "project folder (a symbolic link?); keep artifacts inside it") from None
+    if not path.is_file():
+        raise ArtifactError("unknown-artifact", f"artifact '{name}' does not exist (looked "
+                            f"for {path})")
+    return path
+
+
+@dataclass(slots=True)
+class AnalysisRecord:
+    """The results of one analysis file, fresh or from the cache."""
+
+    file: str
+    title: str
+    fingerprint: str
+    steps: dict[str, Any]
+    inputs: dict[str, str]
+    plots: dict[str, str] = field(default_factory=dict)
+    cached: bool = False
+
+    def value(self, name: str) -> float | None:
+        value = self.steps.get(name)
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            return None
+        return float(value)
+
+    def numeric_names(self) -> list[str]:
+        return sorted(k for k in self.steps if self.value(k) is not None)
+
+
+def _finite(steps: dict[str, Any]) -> dict[str, Any]:
+    return {k: (None if isinstance(v, float) and not math.isfinite(v) else v)
+            for k, v in steps.items()}
+
+
+class ArtifactStore:
+    """Loads each artifact once per run; analyses go through the on-disk cache."""
+
+    def __init__(self, root: Path, cache_dir: Path, *, plots: bool = True) -> None:
+        self.root = root
+        self.cache_dir = cache_dir
+        self.plots = plots
+        self.analyses: dict[str, AnalysisRecord] = {}
+        self.evidence: dict[str, Evidence] = {}
+        self.failed: dict[str, SourceError] = {}
+        self.ran = 0
+        self.reused = 0
+        self._resolved: dict[str, Path | ArtifactError] = {}
+        self._fingerprints: dict[Path, str] = {}
+        self._relative: dict[Path, str] = {}
+        self._root = root.resolve()
+
+    def resolve(self, name: str) -> Path:
+        """``resolve_artifact`` once per distinct name in a run."""
+        found = self._resolved.get(name)
+        if found is None:
+            try:
+                found = resolve_artifact(self.root, name)
+            except ArtifactError as exc:
+                found = exc
+            self._resolved[name] = found
+        if isinstance(found, ArtifactError):
+            raise found
+        return found
+
+    def fingerprint(self, path: Path) -> str:
+        """sha256 of a file, computed once per run."""
+        digest = self._fingerprints.get(path)
+        if digest is None:
+            digest = self._fingerprints[path] = file_fingerprint(path)
+        return digest
+
+    def relative(self, path: Path) -> str:
+        """The project-relative name of a resolved artifact path."""
+        name = self._relative.get(path)
+        if name is None:
+            name = self._relative[path] = path.relative_to(self._root).as_posix()
+        return name
+
+    def analysis(self, path: Path) -> AnalysisRecord:
+        key = self.relative(path)
+        if key in self.failed:
+            raise self.failed[key]
+        if key not in self.analyses:
+            try:
+                self.analyses[key] = self._cached(path, key) or self._run(path, key)
+            except SourceError as exc:
+                self.failed[key] = exc
+                raise
+        return self.analyses[key]
+
+    def evidence_file(self, path: Path) -> Evidence:
+        key = self.relative(path)
+        if key in self.failed:
+            raise self.failed[key]
+        if key not in self.evidence:
+            try:
+                self.evidence[key] = read_evidence(path, key)
+            except SourceError as exc:
+                self.failed[key] = exc
+                raise
+        return self.evidence[key]
+
+    def _cache_path(self, path: Path) -> Path:
+        import hashlib
+
+        digest = hashlib.sha256(f"{__version__}\0{self.relative(path)}\0".encode())
+        digest.update(path.read_bytes())
+        return self.cache_dir / f"analysis-{digest.hexdigest()[:32]}.json"
+
+    def _cached(self, path: Path, key: str) -> AnalysisRecord | None:
+        cache = self._cache_path(path)
+        try:
+            data = json.loads(cache.read_text(encoding="utf-8"))
+        except (OSError, ValueError):
+            return None
+        try:
+            inputs = dict(data["inputs"])
+            for name, digest in inputs.items():
+                dependency = self.root / name
+                if not dependency.is_file() or file_fingerprint(dependency) != digest:
+                    return None
+            record = AnalysisRecord(key, str(data["title"]), str(data["fingerprint"]),
+                                    dict(data["steps"]), inputs, dict(data.get("plots", {})),
+                                    cached=True)
+        except (KeyError, TypeError, ValueError):
+            return None
+        if self.plots and not record.plots:
+            return None
+        self.reused += 1
+        return record
+
+    def _run(self, path: Path, key: str) -> AnalysisRecord:
+        from reqtool.analyze import load_analysis, run_analysis
+
+        analysis = load_analysis(path, key)
+        inputs = {key: file_fingerprint(path)}
+        wind_csv = analysis.spec.wind.profile.csv
+        if wind_csv is not None:
+            data_file = (path.parent / wind_csv.file).resolve()
+            try:
+                inputs[self.relative(data_file)] = file_fingerprint(data_file)
+            except ValueError:
+                inputs[data_file.as_posix()] = file_fingerprint(data_file)
+        result = run_analysis(path, key)
+        plots: dict[str, str] = {}
+        if self.plots:
+            from reqtool.analyze.plots import render_plots
+
+            plots = {name: svg.decode("utf-8") for name, svg in render_plots(result).items()}
+        record = AnalysisRecord(key, result.title, result.fingerprint,
+                                _finite(result.steps_dict()), inputs, plots)
+        payload = {"reqtool": __version__, "file": key, "title": record.title,
+                   "fingerprint": record.fingerprint, "inputs": inputs,
+                   "steps": record.steps, "plots": plots}
+        write_atomic(self._cache_path(path), json.dumps(payload, sort_keys=True) + "\n")
+        self.ran += 1
+        return record

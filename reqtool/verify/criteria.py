@@ -1,0 +1,175 @@
+"""Acceptance criteria: ``<field> <op> <right side>`` comparing a requirement with a result.
+
+Examples: ``min >= result * 1.2``, ``max >= result``, ``wind_factor <= result``,
+``min >= 2.5 deg/s``. The requirement side is one of the requirement's quantity fields; the
+right side is the linked result (optionally times or divided by a number) or a quantity.
+A result's unit comes from its name's suffix (``_deg_s`` deg/s, ``_deg`` deg, ``_hz`` Hz,
+``_s`` s, ``_percent`` %, ``_db`` dB; no suffix: a plain number), so comparing a slew rate
+with a frequency is caught before anything is compared.
+"""
+
+from __future__ import annotations
+
+import functools
+import operator
+import re
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from reqtool.load.quantities import (
+    ANGLE,
+    ANGULAR_ACCELERATION,
+    ANGULAR_RATE,
+    DURATION,
+    FREQUENCY,
+    GAIN,
+    KINDS,
+    RATIO,
+    Quantity,
+    QuantityError,
+    QuantityKind,
+    format_number,
+    parse_quantity,
+)
+
+_SUFFIXES: tuple[tuple[str, QuantityKind], ...] = (
+    ("_deg_s2", ANGULAR_ACCELERATION), ("_deg_s", ANGULAR_RATE), ("_deg", ANGLE),
+    ("_hz", FREQUENCY), ("_s", DURATION), ("_percent", RATIO), ("_db", GAIN),
+)
+OPERATORS: dict[str, Callable[[float, float], bool]] = {
+    ">=": operator.ge, "<=": operator.le, ">": operator.gt, "<": operator.lt,
+}
+_CRITERION = re.compile(
+    r"^\s*(?P<field>[a-z_]+)\s*(?P<op>>=|<=|>|<)\s*(?P<rhs>.+?)\s*$")
+_RESULT_RHS = re.compile(
+    r"^(?:(?P<pre>[0-9.eE+-]+)\s*\*\s*)?result(?:\s*(?P<op>[*/])\s*(?P<post>[0-9.eE+-]+))?$")
+
+
+class CriterionError(ValueError):
+    """A criterion that cannot be evaluated; ``code`` names the finding."""
+
+    def __init__(self, code: str, message: str) -> None:
+        self.code = code
+        super().__init__(message)
+
+
+def result_kind(name: str) -> QuantityKind | None:
+    """The kind of quantity a named result is, from its suffix (None: a plain number)."""
+    for suffix, kind in _SUFFIXES:
+        if name.endswith(suffix):
+            return kind
+    return None
+
+
+def unit_label(kind: QuantityKind | None) -> str:
+    return kind.canonical if kind is not None else "(number)"
+
+
+@dataclass(frozen=True, slots=True)
+class Criterion:
+    """A parsed criterion: ``field op scale * result`` or ``field op constant``."""
+
+    text: str
+    field: str
+    op: str
+    scale: float = 1.0
+    constant: Quantity | None = None
+
+    @classmethod
+    def parse(cls, text: str) -> Criterion:
+        """Parse ``text`` (cached: a project repeats a handful of criteria)."""
+        return _parse_criterion(text)
+
+    @classmethod
+    def _parse(cls, text: str) -> Criterion:
+        match = _CRITERION.match(text)
+        if match is None:
+            raise CriterionError("invalid-criterion", f"criterion '{text}' is not of the form "
+                                 "'<field> <op> <right side>', e.g. 'min >= result * 1.2'")
+        rhs = match["rhs"]
+        result = _RESULT_RHS.match(rhs)
+        if result is not None:
+            try:
+                scale = float(result["pre"] or 1.0)
+                if result["post"]:
+                    post = float(result["post"])
+                    scale = scale * post if result["op"] == "*" else scale / post
+            except (ValueError, ZeroDivisionError):
+                raise CriterionError("invalid-criterion",
+                                     f"criterion '{text}': bad factor in '{rhs}'") from None
+            return cls(text, match["field"], match["op"], scale)
+        try:
+            constant = parse_quantity(rhs, KINDS, minimum=None)
+        except QuantityError:
+            raise CriterionError("invalid-criterion", f"criterion '{text}': the right side "
+                                 f"'{rhs}' is neither 'result [* k]' nor a quantity "
+                                 "such as '2.5 deg/s'") from None
+        return cls(text, match["field"], match["op"], constant=constant)
+
+
+@functools.lru_cache(maxsize=256)
+def _parse_criterion(text: str) -> Criterion:
+    return Criterion._parse(text)
+
+
+@dataclass(frozen=True, slots=True)
+class Comparison:
+    """The numbers of one evaluated criterion, for the verdict and the report."""
+
+    passed: bool
+    left: str
+    right: str
+    left_value: float
+    right_value: float
+
+
+def evaluate(criterion: Criterion, requirement: object, result_name: str | None,
+             result_value: float | None) -> Comparison:
+    """Compare the requirement's field with the result (``CriterionError`` if impossible)."""
+    if criterion.field not in type(requirement).model_fields:  # type: ignore[attr-defined]
+        raise CriterionError("invalid-criterion",
+                             f"criterion '{criterion.text}': the requirement has no field "
+                             f"'{criterion.field}'")
+    left = getattr(requirement, criterion.field)
+    if left is None:
+        raise CriterionError("invalid-criterion", f"criterion '{criterion.text}': the "
+                             f"requirement's '{criterion.field}' is not set")
+    if isinstance(left, Quantity):
+        left_kind: QuantityKind | None = left.kind
+        left_value = left.value
+        left_text = f"{criterion.field} = {left.show()}"
+    elif isinstance(left, (int, float)) and not isinstance(left, bool):
+        left_kind, left_value = None, float(left)
+        left_text = f"{criterion.field} = {format_number(left_value, 4)}"
+    else:
+        raise CriterionError("invalid-criterion", f"criterion '{criterion.text}': "
+                             f"'{criterion.field}' is not a quantity")
+    if criterion.constant is not None:
+        right_kind: QuantityKind | None = criterion.constant.kind
+        right_value = criterion.constant.value
+        right_text = criterion.constant.show()
+    else:
+        if result_name is None or result_value is None:
+            raise CriterionError("invalid-criterion", f"criterion '{criterion.text}' uses "
+                                 "'result' but the link names no result")
+        right_kind = result_kind(result_name)
+        right_value = result_value * criterion.scale
+        shown = (right_kind.show(result_value, 4) if right_kind
+                 else format_number(result_value, 4))
+        right_text = f"{result_name} = {shown}"
+        if criterion.scale != 1.0:
+            total = right_kind.show(right_value, 4) if right_kind else \
+                format_number(right_value, 4)
+            right_text += f" × {format_number(criterion.scale, 6)} = {total}"
+    if _dimension(left_kind) != _dimension(right_kind):
+        raise CriterionError(
+            "criterion-unit-mismatch",
+            f"criterion '{criterion.text}' compares {criterion.field} "
+            f"({unit_label(left_kind)}) with {unit_label(right_kind)}; link a result of the "
+            f"same unit")
+    passed = OPERATORS[criterion.op](left_value, right_value)
+    return Comparison(passed, left_text, right_text, left_value, right_value)
+
+
+def _dimension(kind: QuantityKind | None) -> str:
+    return kind.canonical if kind is not None else ""

@@ -1,0 +1,175 @@
+"""One verification link, evaluated: pass, fail, pending (a human method) or error."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from reqtool.load.diagnostics import Position, SourceError
+from reqtool.load.documents import Entry
+from reqtool.load.model import (
+    AnyRequirement,
+    Bandwidth,
+    Controllability,
+    Overshoot,
+    SlewRate,
+    SteadyStateError,
+    VectorAngle,
+    VerificationLink,
+)
+from reqtool.load.quantities import RATIO, format_number
+from reqtool.verify.artifacts import (
+    ANALYSIS_SUFFIXES,
+    EVIDENCE_SUFFIXES,
+    ArtifactError,
+    ArtifactStore,
+)
+from reqtool.verify.criteria import Criterion, CriterionError, evaluate
+from reqtool.verify.evidence import Evidence
+
+HUMAN_METHODS = ("inspection", "review", "demonstration")
+
+
+@dataclass(slots=True)
+class LinkOutcome:
+    """What one ``verified_by`` entry gave."""
+
+    method: str
+    artifact: str | None
+    result: str | None
+    criterion: str | None
+    status: str  # "pass", "fail", "pending" or "error"
+    detail: str
+    position: Position
+    inputs: dict[str, str] = field(default_factory=dict)
+    error_code: str | None = None
+
+
+def default_criterion(requirement: AnyRequirement, method: str) -> str | None:
+    """The criterion used when a link states none, by requirement kind and method.
+
+    An analysis gives what the design *needs*: the requirement must cover it (a slew rate
+    ``min >= result``). A test gives what the actuator *has*: it must meet the requirement
+    (a measured slew rate ``min <= result``; a measured overshoot ``max >= result``).
+    """
+    test = method == "test"
+    if isinstance(requirement, (SlewRate, Bandwidth)):
+        return "min <= result" if test else "min >= result"
+    if isinstance(requirement, VectorAngle):
+        return "max <= result" if test else "max >= result"
+    if isinstance(requirement, (Overshoot, SteadyStateError)):
+        return "max >= result"
+    if isinstance(requirement, Controllability) and not test:
+        return "wind_factor <= result"
+    return None
+
+
+def evaluate_link(entry: Entry, index: int, link: VerificationLink, store: ArtifactStore
+                  ) -> LinkOutcome:
+    req = entry.requirement
+    position = entry.field_position("verified_by", index)
+    outcome = LinkOutcome(link.method, link.artifact, link.result, link.criterion, "pending",
+                          "", position)
+    try:
+        _evaluate(req, link, store, outcome, entry)
+    except (ArtifactError, CriterionError) as exc:
+        where = "artifact" if isinstance(exc, ArtifactError) else \
+            ("criterion" if link.criterion else "result")
+        outcome.position = entry.field_position("verified_by", index, where)
+        outcome.status, outcome.detail, outcome.error_code = "error", str(exc), exc.code
+    except SourceError as exc:
+        outcome.position = entry.field_position("verified_by", index, "artifact")
+        outcome.status, outcome.detail, outcome.error_code = "error", str(exc), "invalid-artifact"
+    return outcome
+
+
+def _evaluate(req: AnyRequirement, link: VerificationLink, store: ArtifactStore,
+              outcome: LinkOutcome, entry: Entry) -> None:
+    if link.artifact is None:
+        if link.method in HUMAN_METHODS:
+            outcome.detail = f"{link.method}: to be accepted by a person (reqtool verify --accept)"
+            return
+        raise ArtifactError("unknown-artifact", f"a {link.method} link needs an 'artifact'")
+    path = store.resolve(link.artifact)
+    if link.method in HUMAN_METHODS:
+        outcome.inputs[store.relative(path)] = store.fingerprint(path)
+        outcome.detail = f"{link.method} of {link.artifact}: to be accepted by a person"
+        return
+    if path.suffix in ANALYSIS_SUFFIXES:
+        record = store.analysis(path)
+        outcome.inputs.update(record.inputs)
+        if link.result is None:
+            names = ", ".join(record.numeric_names())
+            raise CriterionError("unknown-result", f"link to analysis '{link.artifact}' names no "
+                                 f"result; give 'result:', one of: {names}")
+        value = record.value(link.result)
+        if value is None:
+            raise CriterionError("unknown-result", f"analysis '{link.artifact}' has no numeric "
+                                 f"result '{link.result}'; use one of: "
+                                 f"{', '.join(record.numeric_names())}")
+        _compare(req, link, outcome, link.result, value, f"analysis {link.artifact}")
+    elif path.suffix in EVIDENCE_SUFFIXES:
+        evidence = store.evidence_file(path)
+        outcome.inputs[evidence.file] = store.fingerprint(path)
+        name, value, how = _measured(req, link, evidence)
+        _compare(req, link, outcome, name, value, f"test {link.artifact}: {how}")
+    else:
+        raise ArtifactError("unknown-artifact", f"artifact '{link.artifact}' is neither an "
+                            "analysis file (.yaml) nor test evidence (.csv)")
+
+
+def _compare(req: AnyRequirement, link: VerificationLink, outcome: LinkOutcome, name: str,
+             value: float, source: str) -> None:
+    text = link.criterion or default_criterion(req, link.method)
+    if text is None:
+        raise CriterionError("invalid-criterion", f"no default criterion for a {req.kind} "
+                             "requirement; state one, e.g. 'min >= result'")
+    outcome.criterion = text
+    outcome.result = name
+    comparison = evaluate(Criterion.parse(text), req, name, value)
+    op = text.split()[1] if len(text.split()) > 1 else ""
+    outcome.status = "pass" if comparison.passed else "fail"
+    outcome.detail = f"{comparison.left} {op if comparison.passed else 'not ' + op} " \
+                     f"{comparison.right} ({source})"
+
+
+def _measured(req: AnyRequirement, link: VerificationLink, evidence: Evidence
+              ) -> tuple[str, float, str]:
+    """The measured value that a test link compares, by requirement kind and evidence kind."""
+    if link.result is not None and link.result in evidence.values:
+        measured = evidence.values[link.result]
+        return measured.name, measured.value, measured.how
+    if evidence.kind == "frequency_response":
+        if not isinstance(req, Bandwidth):
+            raise CriterionError("unknown-result", f"a frequency-response test verifies "
+                                 f"bandwidth requirements, not {req.kind}")
+        amplitude = req.amplitude.value if req.amplitude else None
+        if amplitude is None:
+            raise CriterionError("unknown-result", "the bandwidth has no amplitude: a "
+                                 "frequency-response test cannot be matched to it")
+        tested = evidence.bandwidth_for(amplitude)
+        if tested is None:
+            largest = max((b.amplitude_deg for b in evidence.bandwidths), default=0.0)
+            raise CriterionError("unknown-result", f"no test at an amplitude of ±"
+                                 f"{format_number(amplitude, 4)}° or more in {evidence.file} "
+                                 f"(largest tested: ±{format_number(largest, 4)}°)")
+        use_phase = req.criterion == "phase_90deg" or (
+            req.criterion == "both" and tested.phase_90_hz is not None
+            and tested.phase_90_hz < tested.gain_3db_hz)
+        hz = tested.phase_90_hz if use_phase and tested.phase_90_hz is not None \
+            else tested.gain_3db_hz
+        reached = tested.phase_90_reached if use_phase else tested.gain_3db_reached
+        level = "−90° phase" if use_phase else "−3 dB"
+        how = (f"{level} at ±{format_number(tested.amplitude_deg, 4)}°"
+               + ("" if reached else ", not reached up to the highest tested frequency"))
+        return "measured_bandwidth_hz", hz, how
+    names = {SlewRate: "measured_slew_rate_deg_s", Overshoot: "measured_overshoot_percent"}
+    name = names.get(type(req))
+    if isinstance(req, SteadyStateError):
+        name = ("measured_steady_state_error_percent" if req.max.kind is RATIO
+                else "measured_steady_state_error_deg")
+    if name is None or name not in evidence.values:
+        raise CriterionError("unknown-result", f"a step test gives "
+                             f"{', '.join(evidence.values)}; none verifies a {req.kind} "
+                             "requirement by default: name one with 'result:'")
+    measured = evidence.values[name]
+    return name, measured.value, measured.how

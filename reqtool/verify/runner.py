@@ -1,0 +1,170 @@
+"""``verify_project``: the Python API behind ``reqtool verify``.
+
+Checks the documents, evaluates every requirement's ``verified_by`` links (analyses run
+once and cached under ``out/cache``; evidence read once), compares, and gives each
+requirement a verdict: verified, failed, not verified or suspect.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from reqtool.atomic_write import write_atomic
+from reqtool.check.rules import RULES
+from reqtool.check.runner import CheckResult, check_paths, resolve_config
+from reqtool.load.diagnostics import Finding, SourceError
+from reqtool.load.documents import Entry
+from reqtool.verify.artifacts import AnalysisRecord, ArtifactStore
+from reqtool.verify.baseline import (
+    BASELINE_NAME,
+    Accepted,
+    Baseline,
+    requirement_fingerprint,
+)
+from reqtool.verify.evidence import Evidence
+from reqtool.verify.links import HUMAN_METHODS, LinkOutcome, evaluate_link
+
+VERDICTS = ("verified", "failed", "not verified", "suspect")
+
+
+@dataclass(slots=True)
+class RequirementVerdict:
+    """One requirement's verdict, the links behind it and what it depended on."""
+
+    id: str
+    file: str
+    document: str | None
+    kind: str
+    title: str | None
+    text: str | None
+    verdict: str
+    computed: str  # the verdict before suspect links are applied
+    links: list[LinkOutcome]
+    fingerprint: str
+    inputs: dict[str, str]
+    parents: list[str]
+    suspect_reasons: list[str] = field(default_factory=list)
+    children: list[str] = field(default_factory=list)
+    entry: Entry | None = None
+
+
+@dataclass(slots=True)
+class VerificationResult:
+    check: CheckResult
+    verdicts: list[RequirementVerdict]
+    analyses: dict[str, AnalysisRecord]
+    evidence: dict[str, Evidence]
+    findings: list[Finding]
+    baseline: Baseline
+    analyses_run: int = 0
+    analyses_cached: int = 0
+
+    def counts(self) -> Counter[str]:
+        counts: Counter[str] = Counter({name: 0 for name in VERDICTS})
+        counts.update(v.verdict for v in self.verdicts)
+        return counts
+
+    @property
+    def all_findings(self) -> list[Finding]:
+        return [*self.check.findings, *self.findings]
+
+    @property
+    def exit_status(self) -> int:
+        """2: unreadable input; 1: a failed or suspect verdict or an error finding; else 0."""
+        if self.check.errors:
+            return 2
+        counts = self.counts()
+        if counts["failed"] or counts["suspect"]:
+            return 1
+        return 1 if any(f.severity.label == "error" for f in self.all_findings) else 0
+
+
+def _combine(links: list[LinkOutcome]) -> str:
+    statuses = {link.status for link in links}
+    if not links or "error" in statuses or "pending" in statuses:
+        return "failed" if "fail" in statuses else "not verified"
+    return "failed" if "fail" in statuses else "verified"
+
+
+def verify_project(paths: Sequence[str | Path] | None = None, *,
+                   config_file: str | Path | None = None, accept: bool = False,
+                   plots: bool = True) -> VerificationResult:
+    """Verify every requirement under ``paths`` (default: the config's ``paths``)."""
+    config = resolve_config(paths, config_file)
+    check = check_paths(paths, config=config)
+    root = config.root
+    store = ArtifactStore(root, root / config.output / "cache", plots=plots)
+    baseline = Baseline.read(root / BASELINE_NAME, BASELINE_NAME)
+    findings: list[Finding] = []
+    verdicts: list[RequirementVerdict] = []
+    for doc in check.loaded:
+        for entry in doc.entries:
+            req = entry.requirement
+            links = [evaluate_link(entry, i, link, store)
+                     for i, link in enumerate(req.verified_by)]
+            for link in links:
+                if link.status == "error" and link.error_code is not None:
+                    level = config.severity(link.error_code, RULES[link.error_code].severity)
+                    if level is not None:
+                        findings.append(Finding(link.error_code, level, doc.file, link.detail,
+                                                requirement=req.id, position=link.position))
+            inputs = {k: v for link in links for k, v in link.inputs.items()}
+            computed = _combine(links)
+            fingerprint = requirement_fingerprint(req)
+            reasons = baseline.changes(req.id, fingerprint, inputs)
+            verdict = computed
+            accepted = baseline.entries.get(req.id)
+            if accepted is not None and not reasons and computed == "not verified" and links \
+                    and all(link.status in ("pending", "pass") for link in links):
+                verdict = accepted.verdict  # a person accepted the inspection/review
+            if reasons and links:
+                verdict = "suspect"
+            verdicts.append(RequirementVerdict(
+                req.id, doc.file, doc.title, req.kind, req.title, req.text, verdict, computed,
+                links, fingerprint, inputs, list(req.derived_from), reasons, entry=entry))
+    _link_children(verdicts)
+    result = VerificationResult(check, verdicts, store.analyses, store.evidence, findings,
+                                baseline, store.ran, store.reused)
+    if accept:
+        accept_verdicts(result)
+    return result
+
+
+def _link_children(verdicts: list[RequirementVerdict]) -> None:
+    by_id = {v.id: v for v in verdicts}
+    for verdict in verdicts:
+        for parent in verdict.parents:
+            if parent in by_id:
+                by_id[parent].children.append(verdict.id)
+
+
+def accept_verdicts(result: VerificationResult) -> int:
+    """Record the current fingerprints of every linked requirement as accepted (re-verified).
+
+    Links that could not be evaluated are not accepted. Returns how many were recorded.
+    """
+    baseline = result.baseline
+    count = 0
+    for verdict in result.verdicts:
+        if not verdict.links or any(link.status == "error" for link in verdict.links):
+            continue
+        human_only = all(link.method in HUMAN_METHODS for link in verdict.links)
+        accepted = "verified" if human_only or verdict.computed == "verified" else \
+            verdict.computed
+        if verdict.computed == "not verified" and not human_only and \
+                any(link.status == "pass" for link in verdict.links):
+            accepted = "verified"
+        baseline.entries[verdict.id] = Accepted(verdict.fingerprint, dict(verdict.inputs),
+                                                accepted)
+        verdict.verdict = accepted
+        verdict.suspect_reasons = []
+        count += 1
+    try:
+        write_atomic(baseline.path, baseline.to_json())
+    except OSError as exc:
+        raise SourceError(str(baseline.path), f"cannot write the verification record: "
+                          f"{exc.strerror or exc}") from None
+    return count

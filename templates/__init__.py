@@ -1,0 +1,1 @@
+"""Jinja2 templates of reqtool's reports, installed as the package ``reqtool.templates``."""

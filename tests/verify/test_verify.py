@@ -1,0 +1,152 @@
+"""reqtool verify end to end: verdicts, links, suspect links, caching, bad links."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from pathlib import Path
+
+import pytest
+
+from reqtool.verify.runner import verify_project
+
+Cli = Callable[..., tuple[int, str, str]]
+
+
+def verdicts(project: Path) -> dict[str, str]:
+    result = verify_project([project / "requirements"], plots=False)
+    return {v.id: v.verdict for v in result.verdicts}
+
+
+def test_bundled_vls1_project_verifies(project: Path) -> None:
+    result = verify_project([project / "requirements"], plots=False)
+    by_id = {v.id: v for v in result.verdicts}
+    assert by_id["VLS-TVC-2"].verdict == "verified"
+    analysis, test = by_id["VLS-TVC-2"].links
+    assert analysis.status == "pass" and analysis.result == "required_slew_rate_deg_s"
+    assert "× 1.5 =" in analysis.detail
+    assert test.status == "pass" and test.result == "measured_slew_rate_deg_s"
+    assert test.criterion == "min <= result"  # a test shows what the actuator has
+    assert by_id["VLS-TVC-3"].links[1].result == "measured_bandwidth_hz"
+    assert by_id["VLS-TVC-6"].verdict == "not verified"  # inspection, not yet accepted
+    assert by_id["VLS-SYS-1"].children == ["VLS-TVC-1", "VLS-TVC-2", "VLS-TVC-4",
+                                           "VLS-TVC-5", "VLS-TVC-6", "VLS-TVC-7"]
+    assert result.exit_status == 0
+    assert set(by_id["VLS-TVC-2"].inputs) == {"analyses/vls1.yaml", "evidence/vls1_step_3deg.csv"}
+
+
+def test_failed_verdict_carries_the_numbers(project: Path) -> None:
+    doc = project / "requirements" / "vls1.yaml"
+    doc.write_text(doc.read_text().replace("min: 4 deg/s", "min: 3 deg/s"))
+    result = verify_project([project / "requirements"], plots=False)
+    failed = next(v for v in result.verdicts if v.id == "VLS-TVC-2")
+    assert failed.verdict == "failed"
+    assert "min = 3 °/s not >= required_slew_rate_deg_s" in failed.links[0].detail
+    assert result.exit_status == 1
+
+
+def test_second_run_recomputes_nothing_and_says_so(project: Path, cli: Cli,
+                                                   monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(project)
+    status, first, _ = cli("verify", "--no-plots")
+    assert status == 0 and "analyses: 1 run, 0 from cache" in first
+    status, second, _ = cli("verify", "--no-plots")
+    assert "analyses: 0 run, 1 from cache (inputs unchanged: nothing recomputed)" in second
+    analysis = project / "analyses" / "vls1.yaml"
+    analysis.write_text(analysis.read_text() + "\n# edited\n")
+    _, third, _ = cli("verify", "--no-plots")
+    assert "analyses: 1 run, 0 from cache" in third
+
+
+def test_suspect_until_accepted_again(project: Path) -> None:
+    assert verdicts(project)["VLS-TVC-4"] == "verified"
+    verify_project([project / "requirements"], plots=False, accept=True)
+    record = json.loads((project / "verified.json").read_text())
+    assert record["requirements"]["VLS-TVC-6"]["verdict"] == "verified"  # inspection accepted
+    assert verdicts(project)["VLS-TVC-6"] == "verified"
+    # the evidence changes: every requirement it verifies turns suspect
+    step = project / "evidence" / "vls1_step_3deg.csv"
+    step.write_text(step.read_text() + "3.001,3,2.985\n")
+    after = verify_project([project / "requirements"], plots=False)
+    suspect = {v.id: v for v in after.verdicts if v.verdict == "suspect"}
+    assert set(suspect) == {"VLS-TVC-2", "VLS-TVC-4", "VLS-TVC-5"}
+    assert suspect["VLS-TVC-4"].suspect_reasons == [
+        "evidence/vls1_step_3deg.csv changed since it was accepted"]
+    assert suspect["VLS-TVC-4"].computed == "verified"
+    assert after.exit_status == 1
+    # the requirement changes: suspect too
+    doc = project / "requirements" / "vls1.yaml"
+    doc.write_text(doc.read_text().replace("max: 10 %", "max: 12 %"))
+    assert verdicts(project)["VLS-TVC-4"] == "suspect"
+    verify_project([project / "requirements"], plots=False, accept=True)
+    assert verdicts(project)["VLS-TVC-4"] == "verified"
+
+
+LINKS = {
+    "missing file": ("artifact: analyses/none.yaml\n        result: x", "unknown-artifact",
+                     "does not exist"),
+    "escape": ("artifact: ../../etc/passwd", "link-outside-project", "leaves the project"),
+    "absolute": ("artifact: /etc/passwd", "link-outside-project", "leaves the project"),
+    "no such result": ("artifact: analyses/vls1.yaml\n        result: bogus_deg_s",
+                       "unknown-result", "has no numeric result 'bogus_deg_s'; use one of:"),
+    "unit mismatch": ("artifact: analyses/vls1.yaml\n        result: design_point_hz",
+                      "criterion-unit-mismatch", "compares min (deg/s) with Hz"),
+    "bad criterion": ("artifact: analyses/vls1.yaml\n        result: design_point_hz\n"
+                      "        criterion: min is big", "invalid-criterion", "is not of the form"),
+    "bad evidence": ("artifact: evidence/broken.csv", "invalid-artifact", "broken.csv:2:"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(LINKS))
+def test_bad_link_is_a_positioned_finding(case: str, project: Path) -> None:
+    link, rule, words = LINKS[case]
+    (project / "evidence" / "broken.csv").write_text(
+        "time [s],command [deg],position [deg]\n0,1,zero\n")
+    (project / "requirements" / "extra.yaml").write_text(
+        "document: Extra\nrequirements:\n  - id: X-1\n    kind: slew_rate\n    min: 5 deg/s\n"
+        "    verified_by:\n      - method: analysis\n        " + link + "\n")
+    result = verify_project([project / "requirements"], plots=False)
+    [finding] = [f for f in result.findings if f.requirement == "X-1"]
+    assert finding.rule == rule
+    assert words in finding.message
+    assert finding.file.endswith("extra.yaml") and finding.line is not None
+    assert finding.line >= 7
+    assert next(v for v in result.verdicts if v.id == "X-1").verdict == "not verified"
+    assert result.exit_status == 1
+
+
+def test_symlink_out_of_the_project_is_refused(project: Path, tmp_path_factory:
+                                               pytest.TempPathFactory) -> None:
+    outside = tmp_path_factory.mktemp("outside") / "secret.csv"
+    outside.write_text("time [s],command [deg],position [deg]\n")
+    (project / "evidence" / "link.csv").symlink_to(outside)
+    (project / "requirements" / "extra.yaml").write_text(
+        "document: Extra\nrequirements:\n  - id: X-1\n    kind: slew_rate\n    min: 5 deg/s\n"
+        "    verified_by:\n      - {method: test, artifact: evidence/link.csv}\n")
+    result = verify_project([project / "requirements"], plots=False)
+    [finding] = [f for f in result.findings if f.requirement == "X-1"]
+    assert finding.rule == "link-outside-project"
+
+
+def test_broken_analysis_is_reported_with_its_own_location(project: Path) -> None:
+    analysis = project / "analyses" / "vls1.yaml"
+    analysis.write_text(analysis.read_text() + "\nunexpected_key: 1\n")
+    result = verify_project([project / "requirements"], plots=False)
+    findings = [f for f in result.findings if f.rule == "invalid-artifact"]
+    assert findings and "analyses/vls1.yaml:" in findings[0].message
+    assert all(v.verdict != "verified" for v in result.verdicts
+               if any(link.artifact == "analyses/vls1.yaml" for link in v.links))
+
+
+def test_hierarchy_findings(project: Path) -> None:
+    from reqtool.trace.matrix import build_matrix
+
+    doc = project / "requirements" / "vls1.yaml"
+    doc.write_text(doc.read_text() + "  - id: VLS-TVC-8\n    kind: overshoot\n    max: 5 %\n"
+                   "  - id: VLS-SYS-2\n    kind: controllability\n    wind_factor: 2\n")
+    matrix = build_matrix(verify_project([project / "requirements"], plots=False))
+    rules = {(f.rule, f.requirement) for f in matrix.findings}
+    assert rules == {("orphan-requirement", "VLS-TVC-8"), ("childless-parent", "VLS-SYS-2")}
+    coverage = {c.parent: c for c in matrix.coverage}
+    assert coverage["VLS-SYS-1"].verified_children == 4  # 6 children, 2 await a person
+    assert not coverage["VLS-SYS-1"].covered
