@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schema/requirement-document.schema.json
 # Ariane 5 solid rocket booster TVC, as its source states it (paper, Section 2).
 # The bandwidth is given without an amplitude: the ambiguity the paper points out.
 document: Ariane 5 SRB thrust vector control

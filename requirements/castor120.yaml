@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schema/requirement-document.schema.json
 # Castor 120 TVC, as its source states it (paper, Section 2): the bandwidth has no amplitude.
 document: Castor 120 thrust vector control
 source: Lee and Olsen (1993)

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schema/requirement-document.schema.json
 # H-II TVC, as its source states it (paper, Section 2 and Table 1). The source gives a
 # working envelope but no bandwidth figure (Table 1: B_w N/A).
 document: H-II thrust vector control

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schema/requirement-document.schema.json
 # M-3SII strap-on booster TVC, as its source states it (paper, Section 2).
 document: M-3SII strap-on booster thrust vector control
 source: Akiba et al. (1983)

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../schema/requirement-document.schema.json
 # Vega Z23 TVC (paper, Section 2). Vanthuyne (2009) gives the bandwidth and slew rate without
 # an amplitude; Carnevale and Resta (2007) give the pass/fail oscillation amplitude of 0.3°.
 document: Vega Z23 thrust vector control

@@ -29,6 +29,12 @@ def register(subparsers: Any) -> None:
                         help="colour text output (default: auto, on a terminal)")
     parser.add_argument("-q", "--quiet", action="store_true",
                         help="text output: hide info findings")
+    parser.add_argument("--fix", action="store_true",
+                        help="apply safe, mechanical fixes in place (unit spellings: "
+                             "'15 degrees/sec' -> '15 deg/s'), then check")
+    parser.add_argument("--diff", action="store_true",
+                        help="print the fixes as a unified diff; with --fix also apply them, "
+                             "alone change nothing")
     parser.set_defaults(run=run)
 
 
@@ -41,10 +47,23 @@ def use_colour(choice: str, stream: Any) -> bool:
 
 
 def run(args: argparse.Namespace) -> int:
+    from reqtool.atomic_write import write_atomic
     from reqtool.check.runner import check_paths
-    from reqtool.report.atomic import write_atomic
     from reqtool.report.findings import writer
 
+    if args.fix or args.diff:
+        from reqtool.cli.main import UsageError
+        from reqtool.exchange.unit_fix import fix_paths
+
+        if args.diff and args.format != "text" and not args.output:
+            raise UsageError("--diff prints to stdout; write the report with -o FILE")
+        changed = fix_paths(args.paths or None, args.config, write=args.fix)
+        for fixes in changed:
+            if args.diff:
+                sys.stdout.write(fixes.diff())
+            if args.fix:
+                print(f"{fixes.display}: fixed {len(fixes.fixes)} unit spelling(s)",
+                      file=sys.stderr)
     result = check_paths(args.paths or None, config_file=args.config)
     for error in result.errors:
         print(str(error), file=sys.stderr)

@@ -1,0 +1,59 @@
+"""``reqtool import``: ReqIF (.reqif, .reqifz) or Excel (.xlsx) -> reqtool YAML, then check."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Any
+
+
+def register(subparsers: Any) -> None:
+    parser = subparsers.add_parser(
+        "import", help="convert a ReqIF (.reqif, .reqifz) or Excel (.xlsx) file to YAML",
+        description="Convert a ReqIF or Excel requirement file into reqtool YAML documents and "
+                    "check them. Attributes (columns) map to fields by name; a unit in the "
+                    "name ('Max [deg]') makes bare numbers quantities; what maps to no field "
+                    "is kept as a tag and reported. Exit 0: written (the check's findings are "
+                    "shown; gate on them with `reqtool check`); 2: unreadable or unsafe input, "
+                    "nothing written.")
+    parser.add_argument("source", metavar="FILE", help="a .reqif, .reqifz or .xlsx file")
+    parser.add_argument("-o", "--output", metavar="PATH",
+                        help="folder for the documents, or one .yaml file "
+                             "(default: the project's requirements folder)")
+    parser.add_argument("--map", action="append", default=[], metavar="NAME=FIELD",
+                        help="map an attribute or column name to a field, e.g. 'Req ID=id' "
+                             "(repeatable)")
+    parser.add_argument("--mapping", metavar="FILE",
+                        help='TOML file with a [columns] table of "Name" = "field" pairs')
+    parser.add_argument("--sheet", metavar="NAME", help="xlsx: the worksheet (default: first)")
+    parser.add_argument("--title", metavar="TEXT", help="xlsx: the document title "
+                        "(default: the file name)")
+    parser.add_argument("--force", action="store_true", help="overwrite existing files")
+    parser.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from reqtool.check.runner import check_paths, resolve_config
+    from reqtool.exchange.field_mapping import build_field_map
+    from reqtool.exchange.importing import plan_import, write_plan
+    from reqtool.report.findings import writer
+
+    field_map = build_field_map(args.map, args.mapping)
+    if args.output:
+        output = Path(args.output)
+    else:
+        config = resolve_config(None, None)
+        output = config.root / (config.paths[0] if config.paths else "requirements")
+    plan = plan_import(Path(args.source), output, field_map, force=args.force,
+                       sheet=args.sheet, title=args.title)
+    write_plan(plan)
+    for note in plan.notes:
+        print(f"note: {note}", file=sys.stderr)
+    shown = ", ".join(str(p) for p in plan.documents)
+    print(f"reqtool: imported {plan.requirements} requirements from {args.source} into "
+          f"{shown}", file=sys.stderr)
+    result = check_paths([str(p) for p in plan.documents])
+    sys.stdout.write(writer("text")(result, colour=False, show_info=False))
+    return 0

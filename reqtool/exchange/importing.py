@@ -1,0 +1,114 @@
+"""``reqtool import``: convert a ReqIF, ReqIFz or Excel file into reqtool YAML documents.
+
+Everything is read, converted and checked first; only then are files written (each one
+atomically). Bad input raises ``SourceError`` and writes nothing.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path, PurePosixPath
+
+from reqtool.atomic_write import write_atomic
+from reqtool.exchange.document_data import ordered_requirement
+from reqtool.exchange.field_mapping import FieldMap
+from reqtool.exchange.reqif_import import ImportedDocument, convert_reqif, parse_reqif
+from reqtool.exchange.reqifz_archive import MAX_MEMBER_BYTES, read_archive
+from reqtool.exchange.xlsx_import import read_xlsx
+from reqtool.exchange.yaml_writer import render_yaml
+from reqtool.load.diagnostics import SourceError
+from reqtool.load.yaml_reader import parse_yaml
+
+FORMATS = {".reqif": "reqif", ".xml": "reqif", ".reqifz": "reqifz", ".xlsx": "xlsx"}
+YAML_SUFFIXES = (".yaml", ".yml")
+
+
+@dataclass(slots=True)
+class ImportPlan:
+    """The files an import will write, and what it noticed on the way."""
+
+    outputs: list[tuple[Path, str | bytes]] = field(default_factory=list)
+    documents: list[Path] = field(default_factory=list)
+    requirements: int = 0
+    notes: list[str] = field(default_factory=list)
+
+
+def _read(path: Path, name: str) -> bytes:
+    try:
+        size = path.stat().st_size
+        if size > MAX_MEMBER_BYTES:
+            raise SourceError(name, f"file is {size / 2**20:.1f} MiB, over the "
+                              f"{MAX_MEMBER_BYTES // 2**20} MiB limit")
+        return path.read_bytes()
+    except OSError as exc:
+        raise SourceError(name, f"cannot read file: {exc.strerror or exc}") from None
+
+
+def convert_file(source: Path, field_map: FieldMap, *, sheet: str | None = None,
+                 title: str | None = None
+                 ) -> tuple[list[ImportedDocument], dict[str, bytes]]:
+    """The documents (and, for .reqifz, the attachments) of ``source``."""
+    name = str(source)
+    kind = FORMATS.get(source.suffix.lower())
+    if kind is None:
+        raise SourceError(name, "unknown format; reqtool import reads .reqif, .reqifz and "
+                          ".xlsx files")
+    if not source.is_file():
+        raise SourceError(name, "no such file")
+    if kind == "xlsx":
+        return [read_xlsx(source, name, field_map, sheet=sheet, title=title)], {}
+    if kind == "reqif":
+        bundle = parse_reqif(_read(source, name), name)
+        return convert_reqif(bundle, name, field_map, source.stem), {}
+    contents = read_archive(source, name)
+    documents: list[ImportedDocument] = []
+    for member, raw in contents.documents.items():
+        shown = f"{name}!{member}"
+        documents.extend(convert_reqif(parse_reqif(raw, shown), shown, field_map,
+                                       PurePosixPath(member).stem))
+    return documents, contents.attachments
+
+
+def plan_import(source: Path, output: Path, field_map: FieldMap, *, force: bool = False,
+                sheet: str | None = None, title: str | None = None) -> ImportPlan:
+    """Convert ``source`` and decide where each file goes; nothing is written yet."""
+    documents, attachments = convert_file(source, field_map, sheet=sheet, title=title)
+    plan = ImportPlan()
+    single = output.suffix.lower() in YAML_SUFFIXES
+    if single and len(documents) > 1:
+        raise SourceError(str(source), f"holds {len(documents)} specifications; give a folder "
+                          "as -o, not one .yaml file")
+    folder = output.parent if single else output
+    used: set[Path] = set()
+    for doc in documents:
+        target = output if single else folder / doc.file_name
+        stem, suffix, number = target.stem, target.suffix, 2
+        while target in used:
+            target = target.with_name(f"{stem}-{number}{suffix}")
+            number += 1
+        used.add(target)
+        data = dict(doc.data)
+        data["requirements"] = [ordered_requirement(item) if isinstance(item, dict) else item
+                                for item in data.get("requirements", [])]
+        text = render_yaml(data, [f"Imported from {source.name} by reqtool import."])
+        parse_yaml(text, str(target))  # our own output must read back; a bug otherwise
+        plan.outputs.append((target, text))
+        plan.documents.append(target)
+        plan.requirements += len(doc.data.get("requirements", []))
+        plan.notes.extend(doc.notes)
+    for member, content in attachments.items():
+        target = folder / f"{source.stem}.attachments" / member
+        plan.outputs.append((target, content))
+        plan.notes.append(f"{source}: attachment '{member}' written to {target}")
+    if not force:
+        for target, _ in plan.outputs:
+            if target.exists():
+                raise SourceError(str(target), "already exists; nothing was written (use "
+                                  "--force to overwrite)")
+    return plan
+
+
+def write_plan(plan: ImportPlan) -> None:
+    """Write every planned file atomically."""
+    for target, data in plan.outputs:
+        write_atomic(target, data)
