@@ -17,7 +17,8 @@ def _run(*command: str) -> subprocess.CompletedProcess[str]:
 
 
 def test_ruff_is_clean() -> None:
-    proc = _run(sys.executable, "-m", "ruff", "check", "reqtool", "tests", "benchmarks")
+    proc = _run(sys.executable, "-m", "ruff", "check", "reqtool", "tests", "benchmarks", "analyses",
+                "evidence")
     assert proc.returncode == 0, proc.stdout + proc.stderr
 
 
@@ -33,3 +34,13 @@ def test_import_layers_hold() -> None:
         pytest.fail("lint-imports is not installed: pip install -e '.[test]'")
     proc = _run(executable)
     assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+def test_every_package_is_listed_for_installation() -> None:
+    import tomllib
+
+    listed = set(tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"][
+        "packages"])
+    found = {".".join(p.relative_to(ROOT).parts[:-1])
+             for p in (ROOT / "reqtool").rglob("__init__.py")}
+    assert found | {"reqtool.templates"} == listed
