@@ -7,14 +7,27 @@ import os
 import tempfile
 from pathlib import Path
 
+from reqtool.load.diagnostics import SourceError
+
 
 def write_atomic(path: Path | str, data: bytes | str) -> None:
-    """Write ``data`` to ``path`` via a temporary file in the same folder and a rename."""
+    """Write ``data`` to ``path`` via a temporary file in the same folder and a rename.
+
+    A path that cannot be written raises ``SourceError`` (one line for the user, exit 2),
+    and whatever was at ``path`` before is left as it was.
+    """
     target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
     payload = data.encode("utf-8") if isinstance(data, str) else data
-    handle, temporary = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp",
-                                         dir=target.parent)
+    if target.is_dir():
+        raise SourceError(str(target), "cannot write the output: it is a folder; give a file "
+                          "name")
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        handle, temporary = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp",
+                                             dir=target.parent)
+    except OSError as exc:
+        raise SourceError(str(target), f"cannot write the output: {exc.strerror or exc}; "
+                          "choose another output path") from None
     try:
         os.chmod(temporary, _mode_for(target))
         with os.fdopen(handle, "wb") as stream:
@@ -22,6 +35,11 @@ def write_atomic(path: Path | str, data: bytes | str) -> None:
             stream.flush()
             os.fsync(stream.fileno())
         os.replace(temporary, target)
+    except OSError as exc:
+        with contextlib.suppress(OSError):
+            os.unlink(temporary)
+        raise SourceError(str(target), f"cannot write the output: {exc.strerror or exc}; "
+                          "choose another output path") from None
     except BaseException:
         with contextlib.suppress(OSError):
             os.unlink(temporary)

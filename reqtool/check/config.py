@@ -117,8 +117,11 @@ def load_config(path: Path | None, root: Path | None = None) -> CheckConfig:
     except ValidationError as exc:
         error = exc.errors()[0]
         key = str(error["loc"][-1]) if error["loc"] else ""
-        raise SourceError(shown, f"{'.'.join(map(str, error['loc']))}: {error['msg']}",
-                          _key_position(text, key)) from None
+        message = f"{'.'.join(map(str, error['loc']))}: {error['msg']}"
+        if error["type"] == "extra_forbidden":
+            message = (f"unknown setting '{key}'; known: "
+                       f"{', '.join(_ConfigFile.model_fields)}")
+        raise SourceError(shown, message, _key_position(text, key)) from None
     for rule in parsed.rules:
         if rule not in RULES:
             raise SourceError(shown, f"unknown rule '{rule}' in [rules]; `reqtool rules` "

@@ -91,7 +91,7 @@ class _DocumentCheck:
         self.doc = doc
         self.config = config
         self.findings: list[Finding] = []
-        self.summary = DocumentSummary(doc.file, doc.title, len(doc.entries))
+        self.summary = DocumentSummary(doc.file, doc.title, doc.items)
 
     def emit(self, rule: str, entry: Entry | None, message: str, notes: tuple[str, ...] = (),
              data: dict[str, Any] | None = None, position: Position | None = None,
@@ -155,9 +155,10 @@ class _DocumentCheck:
             need_at = amplitude if amplitude is not None else s.vector_angle_deg
             need = eq.required_slew_rate(need_at, f) if need_at is not None else None
             s.bandwidths.append(BandwidthPoint(req.id, f, amplitude, reach, need))
-            if reach is not None and amplitude is not None:
+            within = reach is not None and amplitude is not None and amplitude <= reach
+            if within and reach is not None:
                 self.emit("bandwidth-reach", entry,
-                          f"{format_number(f, 4)} Hz is reachable up to {_deg(reach)} with "
+                          f"{format_number(f, 4)} Hz is reachable up to {_deg(reach, 3)} with "
                           f"ω_SR = {_rate(s.slew_rate_deg_s or 0, 4)} (Eq. 3)",
                           data={"frequency_hz": f, "max_amplitude_deg": reach})
             if req.amplitude is None:

@@ -28,6 +28,7 @@ class CheckResult:
     loaded: list[LoadedDocument] = field(default_factory=list)
     findings: list[Finding] = field(default_factory=list)
     errors: list[SourceError] = field(default_factory=list)
+    skipped: list[str] = field(default_factory=list)  # YAML in folders that is not a document
 
     def count(self) -> Counter[Severity]:
         return Counter(f.severity for f in self.findings)
@@ -62,7 +63,7 @@ def discover(paths: Sequence[str | Path], config: CheckConfig) -> tuple[list[Pat
             found.append(path)
         elif path.is_dir():
             inside = sorted(p for p in path.rglob("*") if p.suffix in SUFFIXES and p.is_file()
-                            and not _excluded(p, config))
+                            and not _hidden(p.relative_to(path)) and not _excluded(p, config))
             if not inside:
                 errors.append(SourceError(str(raw), "no requirement documents (*.yaml, *.yml) "
                                           "in this folder"))
@@ -71,6 +72,14 @@ def discover(paths: Sequence[str | Path], config: CheckConfig) -> tuple[list[Pat
             errors.append(SourceError(str(raw), "no such file or folder"))
     unique = list(dict.fromkeys(p.resolve() for p in found))
     return unique, errors
+
+
+SKIPPED_FOLDERS = {"__pycache__", "node_modules", "site-packages", "venv"}
+
+
+def _hidden(relative: Path) -> bool:
+    """Dot files and folders (.venv, .git, .pre-commit-hooks.yaml) and tool folders."""
+    return any(part.startswith(".") or part in SKIPPED_FOLDERS for part in relative.parts)
 
 
 def _excluded(path: Path, config: CheckConfig) -> bool:
@@ -104,6 +113,7 @@ def check_paths(paths: Sequence[str | Path] | None = None, *,
     config = config or resolve_config(paths, config_file)
     targets: Sequence[str | Path] = paths if paths else [config.root / p for p in config.paths]
     files, errors = discover(targets, config)
+    named = {Path(p).resolve() for p in targets if Path(p).is_file()}
     result = CheckResult(config, errors=errors)
     for path in files:
         shown = display_path(path)
@@ -112,6 +122,10 @@ def check_paths(paths: Sequence[str | Path] | None = None, *,
             doc = load_document(path, shown)
         except SourceError as exc:
             result.errors.append(exc)
+            continue
+        if doc.foreign and path not in named:
+            result.files.pop()  # found in a folder: other YAML (analyses, CI config) is skipped
+            result.skipped.append(shown)
             continue
         result.loaded.append(doc)
     per_file: dict[str, list[Finding]] = {}

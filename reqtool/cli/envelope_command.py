@@ -9,7 +9,8 @@ from typing import Any
 
 def register(subparsers: Any) -> None:
     parser = subparsers.add_parser("envelope", help="draw the working envelopes (Fig. 1) as SVG")
-    parser.add_argument("paths", nargs="+", metavar="PATH", help="documents or folders")
+    parser.add_argument("paths", nargs="*", metavar="PATH",
+                        help="documents or folders (default: the config's `paths`)")
     parser.add_argument("-o", "--output", metavar="FILE", default="out/envelope.svg",
                         help="SVG file to write (default: out/envelope.svg)")
     parser.add_argument("--config", metavar="FILE", help="reqtool.toml or pyproject.toml")
@@ -21,7 +22,7 @@ def run(args: argparse.Namespace) -> int:
     from reqtool.check.runner import check_paths
     from reqtool.report.envelope_plot import envelope_svg
 
-    result = check_paths(args.paths, config_file=args.config)
+    result = check_paths(args.paths or None, config_file=args.config)
     for error in result.errors:
         print(str(error), file=sys.stderr)
     drawn = [d for d in result.documents if d.vector_angle_deg and d.slew_rate_deg_s]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections import Counter
 from typing import Any
 
 
@@ -18,9 +19,13 @@ def register(subparsers: Any) -> None:
     add_common(parser)
     parser.add_argument("--report", metavar="DIR",
                         help="also write report.html and traceability.xlsx into DIR")
-    parser.add_argument("--accept", action="store_true",
+    parser.add_argument("--accept", nargs="*", metavar="ID", default=None,
                         help="record the current verdicts and fingerprints as re-verified "
-                             "(verified.json); clears suspect links")
+                             "(verified.json), for all requirements or only the ids given; "
+                             "clears suspect links; an accepted inspection or review counts "
+                             "as verified")
+    parser.add_argument("-q", "--quiet", action="store_true",
+                        help="print only the verdicts that are not verified, and the summary")
     parser.add_argument("--format", choices=("text", "json"), default="text")
     parser.set_defaults(run=run)
 
@@ -37,8 +42,9 @@ def run(args: argparse.Namespace) -> int:
     from reqtool.report.findings.text import format_finding
     from reqtool.verify.runner import verify_project
 
-    result = verify_project(args.paths or None, config_file=args.config, accept=args.accept,
-                            plots=not args.no_plots)
+    accept = args.accept is not None
+    result = verify_project(args.paths or None, config_file=args.config, accept=accept,
+                            accept_ids=args.accept or None, plots=not args.no_plots)
     for error in result.check.errors:
         print(str(error), file=sys.stderr)
     written: list[str] = []
@@ -57,12 +63,18 @@ def run(args: argparse.Namespace) -> int:
     from reqtool.trace.matrix import build_matrix
 
     matrix = build_matrix(result)
-    for finding in [*result.all_findings, *matrix.findings]:
-        if finding.severity.label != "info":
-            print(format_finding(finding))
+    findings = [*result.all_findings, *matrix.findings]
+    if not args.quiet:
+        for finding in findings:
+            if finding.severity.label != "info":
+                print(format_finding(finding))
     width = max((len(v.id) for v in result.verdicts), default=10)
     for verdict in result.verdicts:
+        if args.quiet and verdict.verdict == "verified":
+            continue
         print(f"{verdict.id:<{width}}  {verdict.verdict:<12}  {verdict.kind}")
+        for problem in verdict.problems:
+            print(f"{'':<{width}}    not verifiable as written: {problem}")
         if verdict.verdict in ("failed", "suspect"):
             for link in verdict.links:
                 if link.status in ("fail", "error"):
@@ -77,7 +89,10 @@ def run(args: argparse.Namespace) -> int:
     if total:
         note = " (inputs unchanged: nothing recomputed)" if not result.analyses_run else ""
         print(f"analyses: {result.analyses_run} run, {result.analyses_cached} from cache{note}")
-    if args.accept:
+    levels = Counter(f.severity.label for f in findings)
+    print(f"findings: {levels['error']} errors, {levels['warning']} warnings, "
+          f"{levels['info']} info")
+    if accept:
         print(f"accepted: verification record written to {result.baseline.path.name}")
     for path in written:
         print(f"wrote {path}")

@@ -61,6 +61,9 @@ class DeclaredId:
     file: str
     position: Position
     parents: tuple[tuple[str, Position], ...] = ()
+    index: int = 0
+    kind: str | None = None
+    title: str | None = None
 
 
 @dataclass(slots=True)
@@ -73,6 +76,8 @@ class LoadedDocument:
     entries: list[Entry] = field(default_factory=list)
     ids: list[DeclaredId] = field(default_factory=list)
     findings: list[Finding] = field(default_factory=list)
+    items: int = 0  # requirements written, valid or not
+    foreign: bool = False  # YAML that is not a requirement document (an analysis file, ...)
 
 
 def load_document(path: Path | str, display: str | None = None) -> LoadedDocument:
@@ -93,13 +98,22 @@ def build_document(loaded: LoadedYaml) -> LoadedDocument:
             f"the file is {what}; a requirement document is a mapping with "
             "'document:' and 'requirements:'", position=root))
         return doc
+    if "document" not in data and "requirements" not in data:
+        doc = LoadedDocument(name, None, None, foreign=True)
+        hint = ("an analysis file: run `reqtool analyze` on it" if "analysis" in data else
+                "a YAML file of another kind")
+        doc.findings.append(Finding(
+            "invalid-value", Severity.ERROR, name,
+            f"not a requirement document (no 'document:' and no 'requirements:'); this looks "
+            f"like {hint}", position=root))
+        return doc
     header = {k: v for k, v in data.items() if k != "requirements"}
     doc = LoadedDocument(name, _text(data.get("document")), _text(data.get("source")))
     try:
         DocumentHeader.model_validate(header)
     except ValidationError as exc:
         for error in exc.errors():
-            doc.findings.append(_finding(error, (), loaded, None, _HEADER_FIELDS, ()))
+            doc.findings.append(_finding(error, (), loaded, None, _HEADER_FIELDS))
     items = data.get("requirements")
     if items is None:
         doc.findings.append(Finding(
@@ -113,6 +127,7 @@ def build_document(loaded: LoadedYaml) -> LoadedDocument:
             "'requirements' must be a list of requirements ('- id: ...' items)",
             position=loaded.position(("requirements",))))
         return doc
+    doc.items = len(items)
     for index, raw in enumerate(items):
         _load_requirement(doc, loaded, index, raw)
     return doc
@@ -139,8 +154,11 @@ def _load_requirement(doc: LoadedDocument, loaded: LoadedYaml, index: int, raw: 
                 (p, loaded.position((*base, "derived_from", i)) or position)
                 for i, p in enumerate(parents) if isinstance(p, str)
             )
+        kind, title = raw.get("kind"), raw.get("title")
         doc.ids.append(DeclaredId(req_id, doc.file,
-                                  loaded.position((*base, "id")) or position, links))
+                                  loaded.position((*base, "id")) or position, links, index,
+                                  kind if isinstance(kind, str) else None,
+                                  title if isinstance(title, str) else None))
     try:
         requirement = _REQUIREMENT_ADAPTER.validate_python(raw)
     except ValidationError as exc:
@@ -182,8 +200,13 @@ def _finding(error: Any, base: PathKey, loaded: LoadedYaml, req_id: str | None,
         message = f"unknown kind '{given}'; {hint}"
     elif kind == "string_type" and loc[-1:] == ("id",):
         message = f"id {error.get('input')!r} is not a string; quote it: id: '{error.get('input')}'"
-    elif kind in ("unit_mismatch", "missing_unit", "invalid_quantity", "invalid_value"):
-        message = f"{where}: {message}" if where else message
+    elif kind == "list_type":
+        message = (f"{where}: must be a list, e.g. {where}: [{error.get('input')}]"
+                   if where else "must be a list")
+    elif kind in ("string_type", "float_type", "int_type", "bool_type"):
+        wanted = {"string_type": "text", "float_type": "a number", "int_type": "a whole number",
+                  "bool_type": "true or false"}[kind]
+        message = f"{where}: must be {wanted}, not {error.get('input')!r}"
     else:
         message = f"{where}: {message}" if where else message
     return Finding(rule, Severity.ERROR, loaded.file, message, requirement=req_id,

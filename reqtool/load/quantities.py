@@ -85,8 +85,10 @@ def format_number(value: float, digits: int = 2, *, trim: bool = True) -> str:
     ``trim=False`` keeps trailing zeros, as tables print them (0.30 Hz).
     """
     if value == 0 or not math.isfinite(value):
-        return f"{value:g}"
+        return f"{value:g}".replace("inf", "∞")
     magnitude = math.floor(math.log10(abs(value)))
+    if magnitude >= 9 or magnitude <= -6:
+        return f"{value:.{max(digits - 1, 0)}e}"
     decimals = max(0, digits - 1 - magnitude)
     text = f"{value:.{decimals}f}"
     if trim and "." in text:
@@ -141,7 +143,14 @@ def _units(text: str) -> tuple[Any, frozenset[tuple[str, float]]]:
     return units, frozenset(dict(units.dimensionality).items())
 
 
+_COMMON_UNITS = ("deg", "rad", "arcmin", "arcsec", "deg/s", "rad/s", "deg/s^2", "Hz", "kHz",
+                 "s", "ms", "min", "h", "%", "dB", "N*m", "kN*m", "m", "mm")
+
+
 def _unknown_unit_message(text: str, exc: Exception) -> str:
+    same = [u for u in _COMMON_UNITS if u.lower() == text.lower().replace(" ", "")]
+    if same:
+        return f"unknown unit '{text}'; did you mean '{same[0]}'? (units are case-sensitive)"
     return (f"unknown unit '{text}'; use one such as deg, rad, arcmin, deg/s, rad/s, Hz, s, "
             "ms, %, dB, N*m")
 

@@ -122,6 +122,11 @@ def parse_yaml(text: str, name: str, *, max_depth: int = MAX_DEPTH) -> LoadedYam
         hint = ""
         if mark is not None and _char_at(text, mark.line, mark.column) == "\t":
             hint = " (a tab); indent with spaces, not tabs"
+        context = exc.context_mark
+        if context is not None and mark is not None and exc.context and \
+                (context.line, context.column) != (mark.line, mark.column):
+            hint += (f" ({exc.context} at line {context.line + 1}, column "
+                     f"{context.column + 1}: close or fix it there)")
         raise SourceError(name, f"invalid YAML: {problem}{hint}",
                           _pos(mark) if mark is not None else None) from None
     except yaml.YAMLError as exc:

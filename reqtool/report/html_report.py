@@ -7,7 +7,7 @@ from collections import Counter
 
 from reqtool.load.quantities import format_number
 from reqtool.report.envelope_plot import envelope_svg
-from reqtool.report.report_data import ReportData
+from reqtool.report.report_data import ReportData, requirement_values
 from reqtool.verify.runner import VERDICTS
 
 
@@ -27,4 +27,5 @@ def render_html(data: ReportData, title: str = "reqtool project") -> str:
         envelope_svg=envelope_svg(data.result.check.documents),
         analyses=sorted(data.result.analyses.items()),
         fmt=lambda value: format_number(float(value), 4),
+        values=lambda v: requirement_values(v.entry.requirement if v.entry else None),
     )

@@ -51,6 +51,30 @@ def report_timestamp(inputs: list[Path]) -> str:
     return datetime.fromtimestamp(int(seconds), UTC).strftime("%Y-%m-%d %H:%M:%S UTC")
 
 
+_COMMON_FIELDS = {"id", "kind", "title", "text", "rationale", "source", "derived_from",
+                  "verified_by", "status", "tags"}
+
+
+def requirement_values(requirement: object) -> str:
+    """What the requirement asks for, every value with its unit as written:
+    ``min 10 Hz; amplitude 0.1 deg`` or ``points: ±1.5 deg at 1.5 Hz for 40 s``."""
+    if requirement is None:
+        return ""
+    parts = []
+    for name in type(requirement).model_fields:  # type: ignore[attr-defined]
+        value = getattr(requirement, name)
+        if name in _COMMON_FIELDS or value is None or value == []:
+            continue
+        if name == "points":
+            shown = ", ".join(
+                f"±{p.amplitude} at {p.frequency}" + (f" for {p.duration}" if p.duration else "")
+                for p in value)
+            parts.append(f"points: {shown}")
+        else:
+            parts.append(f"{name} {value}")
+    return "; ".join(parts)
+
+
 def unit_of(name: str) -> str:
     kind = result_kind(name)
     return kind.canonical.replace("**2", "²") if kind else ""

@@ -16,8 +16,9 @@ def write_reports(result: VerificationResult, folder: Path,
                   formats: tuple[str, ...] = ("html", "xlsx")) -> list[Path]:
     """Render each format and write it to ``folder``; returns the paths written."""
     data = build_report(result)
-    title = ", ".join(sorted({d.title for d in result.check.loaded if d.title})[:3]) or \
-        "reqtool project"
+    titles = sorted({d.title for d in result.check.loaded if d.title})
+    title = ", ".join(titles) if len(titles) <= 3 else \
+        f"{result.check.config.root.name}: {len(titles)} documents"
     written = []
     for name in formats:
         path = folder / FILE_NAMES[name]

@@ -10,7 +10,7 @@ from datetime import datetime
 from typing import Any
 
 from reqtool.load.quantities import Quantity
-from reqtool.report.report_data import ReportData
+from reqtool.report.report_data import ReportData, requirement_values
 
 VERDICT_FILLS = {"verified": "DAFBE1", "failed": "FFEBE9", "suspect": "FFF8C5",
                  "not verified": "EAEEF2"}
@@ -67,11 +67,12 @@ def render_xlsx(data: ReportData) -> bytes:
 
     result, matrix = data.result, data.matrix
     sheet("Requirements",
-          ["id", "document", "file", "kind", "title", "text", "min", "max", "amplitude",
-           "derived from", "verdict"],
+          ["id", "document", "file", "kind", "title", "text", "values (with units)",
+           "derived from", "verdict", "not verifiable because"],
           [[v.id, v.document, v.file, v.kind, v.title, v.text,
-            _field(v, "min"), _field(v, "max"), _field(v, "amplitude"),
-            ", ".join(v.parents), v.verdict] for v in result.verdicts], fill_column=10)
+            requirement_values(v.entry.requirement if v.entry else None),
+            ", ".join(v.parents), v.verdict, "; ".join(v.problems)]
+           for v in result.verdicts], fill_column=8)
     sheet("Documents",
           ["file", "document", "requirements", "β_max [deg]", "ω_SR [deg/s]", "D_P [Hz]"],
           [[d.file, d.document, d.requirements, d.vector_angle_deg, d.slew_rate_deg_s,
@@ -103,7 +104,3 @@ def render_xlsx(data: ReportData) -> bytes:
     return buffer.getvalue()
 
 
-def _field(verdict: Any, name: str) -> Any:
-    entry = verdict.entry
-    value = getattr(entry.requirement, name, None) if entry is not None else None
-    return str(value) if isinstance(value, Quantity) else value

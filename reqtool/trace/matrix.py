@@ -22,6 +22,7 @@ class MatrixRow:
     title: str | None
     verdict: str
     cells: dict[str, str]  # artifact label -> link status (pass, fail, pending, error)
+    details: dict[str, str]  # artifact label -> the numbers behind the status
     parents: list[str]
     children: list[str]
 
@@ -60,13 +61,16 @@ def build_matrix(result: VerificationResult) -> TraceabilityMatrix:
     by_id = {v.id: v for v in result.verdicts}
     for verdict in result.verdicts:
         cells: dict[str, str] = {}
+        details: dict[str, str] = {}
         for link in verdict.links:
             label = column_label(link.method, link.artifact)
             columns.add(label)
             previous = cells.get(label)
             cells[label] = link.status if previous in (None, "pass") else previous
+            details[label] = "; ".join(filter(None, (details.get(label), link.detail)))
         rows.append(MatrixRow(verdict.id, verdict.file, verdict.kind, verdict.title,
-                              verdict.verdict, cells, verdict.parents, verdict.children))
+                              verdict.verdict, cells, details, verdict.parents,
+                              verdict.children))
     coverage = []
     for verdict in result.verdicts:
         if verdict.children:

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from reqtool.atomic_write import write_atomic
+from reqtool.check.config import CheckConfig
 from reqtool.check.rules import RULES
 from reqtool.check.runner import CheckResult, check_paths, resolve_config
 from reqtool.load.diagnostics import Finding, SourceError
@@ -49,6 +50,7 @@ class RequirementVerdict:
     suspect_reasons: list[str] = field(default_factory=list)
     children: list[str] = field(default_factory=list)
     entry: Entry | None = None
+    problems: list[str] = field(default_factory=list)  # why it cannot be verified as written
 
 
 @dataclass(slots=True)
@@ -89,10 +91,44 @@ def _combine(links: list[LinkOutcome]) -> str:
     return "failed" if "fail" in statuses else "verified"
 
 
+def _verdict(file: str, document: str | None, entry: Entry, store: ArtifactStore,
+             baseline: Baseline, config: CheckConfig, findings: list[Finding],
+             problems: list[str]) -> RequirementVerdict:
+    """Evaluate one valid requirement's links into its verdict."""
+    req = entry.requirement
+    links = [evaluate_link(entry, i, link, store) for i, link in enumerate(req.verified_by)]
+    for link in links:
+        if link.status == "error" and link.error_code is not None:
+            level = config.severity(link.error_code, RULES[link.error_code].severity)
+            if level is not None:
+                findings.append(Finding(link.error_code, level, file, link.detail,
+                                        requirement=req.id, position=link.position))
+    inputs = {k: v for link in links for k, v in link.inputs.items()}
+    computed = _combine(links)
+    if problems and computed == "verified":
+        computed = "not verified"  # the evidence passes, but the requirement is defective
+    fingerprint = requirement_fingerprint(req)
+    reasons = baseline.changes(req.id, fingerprint, inputs)
+    verdict = computed
+    accepted = baseline.entries.get(req.id)
+    if accepted is not None and not reasons and not problems and computed == "not verified" \
+            and links and all(link.status in ("pending", "pass") for link in links):
+        verdict = accepted.verdict  # a person accepted the inspection/review
+    if reasons and links:
+        verdict = "suspect"
+    return RequirementVerdict(req.id, file, document, req.kind, req.title, req.text, verdict,
+                              computed, links, fingerprint, inputs, list(req.derived_from),
+                              reasons, entry=entry, problems=problems)
+
+
 def verify_project(paths: Sequence[str | Path] | None = None, *,
                    config_file: str | Path | None = None, accept: bool = False,
+                   accept_ids: Sequence[str] | None = None,
                    plots: bool = True) -> VerificationResult:
-    """Verify every requirement under ``paths`` (default: the config's ``paths``)."""
+    """Verify every requirement under ``paths`` (default: the config's ``paths``).
+
+    ``accept`` records the verdicts as re-verified (all of them, or only ``accept_ids``).
+    """
     config = resolve_config(paths, config_file)
     check = check_paths(paths, config=config)
     root = config.root
@@ -100,36 +136,29 @@ def verify_project(paths: Sequence[str | Path] | None = None, *,
     baseline = Baseline.read(root / BASELINE_NAME, BASELINE_NAME)
     findings: list[Finding] = []
     verdicts: list[RequirementVerdict] = []
+    errors: dict[tuple[str, str], list[Finding]] = {}
+    for finding in check.findings:
+        if finding.requirement and finding.severity.label == "error":
+            errors.setdefault((finding.file, finding.requirement), []).append(finding)
     for doc in check.loaded:
-        for entry in doc.entries:
-            req = entry.requirement
-            links = [evaluate_link(entry, i, link, store)
-                     for i, link in enumerate(req.verified_by)]
-            for link in links:
-                if link.status == "error" and link.error_code is not None:
-                    level = config.severity(link.error_code, RULES[link.error_code].severity)
-                    if level is not None:
-                        findings.append(Finding(link.error_code, level, doc.file, link.detail,
-                                                requirement=req.id, position=link.position))
-            inputs = {k: v for link in links for k, v in link.inputs.items()}
-            computed = _combine(links)
-            fingerprint = requirement_fingerprint(req)
-            reasons = baseline.changes(req.id, fingerprint, inputs)
-            verdict = computed
-            accepted = baseline.entries.get(req.id)
-            if accepted is not None and not reasons and computed == "not verified" and links \
-                    and all(link.status in ("pending", "pass") for link in links):
-                verdict = accepted.verdict  # a person accepted the inspection/review
-            if reasons and links:
-                verdict = "suspect"
-            verdicts.append(RequirementVerdict(
-                req.id, doc.file, doc.title, req.kind, req.title, req.text, verdict, computed,
-                links, fingerprint, inputs, list(req.derived_from), reasons, entry=entry))
+        valid = {entry.index: entry for entry in doc.entries}
+        for decl in doc.ids:
+            entry = valid.get(decl.index)
+            problems = [f"{f.location}: {f.rule}: {f.message}"
+                        for f in errors.get((doc.file, decl.id), [])]
+            if entry is None:
+                verdicts.append(RequirementVerdict(
+                    decl.id, doc.file, doc.title, decl.kind or "(invalid)", decl.title, None,
+                    "not verified", "not verified", [], "", {}, [p for p, _ in decl.parents],
+                    problems=problems or ["the requirement does not validate"]))
+                continue
+            verdicts.append(_verdict(doc.file, doc.title, entry, store, baseline, config,
+                                     findings, problems))
     _link_children(verdicts)
     result = VerificationResult(check, verdicts, store.analyses, store.evidence, findings,
                                 baseline, store.ran, store.reused)
     if accept:
-        accept_verdicts(result)
+        accept_verdicts(result, accept_ids)
     return result
 
 
@@ -141,15 +170,26 @@ def _link_children(verdicts: list[RequirementVerdict]) -> None:
                 by_id[parent].children.append(verdict.id)
 
 
-def accept_verdicts(result: VerificationResult) -> int:
-    """Record the current fingerprints of every linked requirement as accepted (re-verified).
+def accept_verdicts(result: VerificationResult, ids: Sequence[str] | None = None) -> int:
+    """Record the current fingerprints of linked requirements as accepted (re-verified).
 
-    Links that could not be evaluated are not accepted. Returns how many were recorded.
+    All of them, or only ``ids``. A requirement whose links cannot be evaluated, or that has
+    error findings, is not accepted. Accepting an inspection or review is a person's
+    sign-off: it then counts as verified. Returns how many were recorded.
     """
     baseline = result.baseline
+    wanted = set(ids) if ids else None
+    if wanted is not None:
+        unknown = sorted(wanted - {v.id for v in result.verdicts})
+        if unknown:
+            raise SourceError(BASELINE_NAME, f"cannot accept unknown requirement(s): "
+                              f"{', '.join(unknown)}")
     count = 0
     for verdict in result.verdicts:
-        if not verdict.links or any(link.status == "error" for link in verdict.links):
+        if wanted is not None and verdict.id not in wanted:
+            continue
+        if not verdict.links or verdict.problems or any(link.status == "error"
+                                                        for link in verdict.links):
             continue
         human_only = all(link.method in HUMAN_METHODS for link in verdict.links)
         accepted = "verified" if human_only or verdict.computed == "verified" else \

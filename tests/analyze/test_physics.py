@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 from pathlib import Path
 from typing import Any
 
@@ -106,3 +107,16 @@ def test_wind_control_holds_and_critical_below_loss(vls1: Any) -> None:
     assert s.wind_control_holds
     assert s.nominal_max_deflection_deg < s.wind_max_deflection_deg < s.beta_max_deg
     assert s.critical_wind_factor < s.loss_of_control_wind_factor
+
+
+def test_jit_cache_lives_in_the_user_cache_not_the_package(tmp_path: Path) -> None:
+    import subprocess
+    import sys
+
+    code = ("import reqtool.physics.pitch_loop, numba, os; "
+            "print(numba.config.CACHE_DIR)")
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
+    env["XDG_CACHE_HOME"] = str(tmp_path)
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          env=env, timeout=120)
+    assert proc.stdout.strip() == str(tmp_path / "reqtool" / "numba"), proc.stderr

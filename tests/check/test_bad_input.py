@@ -163,3 +163,52 @@ def test_real_process_shows_no_traceback(write: Write) -> None:
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_unwritable_output_is_one_line_and_exit_2(tmp_path: Path, cli: Cli) -> None:
+    blocker = tmp_path / "a-file"
+    blocker.write_text("keep me")
+    from tests.conftest import REQUIREMENTS
+
+    for args in (("check", "-o", str(blocker / "x.json"), str(REQUIREMENTS)),
+                 ("check", "-o", str(tmp_path), str(REQUIREMENTS)),
+                 ("schema", "-o", str(blocker / "s.json")),
+                 ("envelope", str(REQUIREMENTS), "-o", str(blocker / "e.svg"))):
+        status, _, err = cli(*args)
+        assert status == 2, args
+        assert len(err.strip().splitlines()) == 1 and "cannot write the output" in err, err
+    assert blocker.read_text() == "keep me"
+
+
+def test_folder_scan_skips_hidden_folders_and_other_yaml(write: Write, cli: Cli) -> None:
+    doc = write("project/requirements/a.yaml", "document: A\nrequirements:\n"
+                "  - {id: A-1, kind: overshoot, max: 5 %}\n")
+    write("project/.venv/lib/thing.yaml", "requirements: [broken\n")
+    write("project/analyses/x.yaml", "analysis: X\nvehicle: {}\n")
+    write("project/reqtool.toml", "required = []\n")
+    status, out, err = cli("check", str(doc.parents[1]))
+    assert status == 0, out + err
+    assert out.strip().endswith("1 file, 1 requirement: 0 errors, 0 warnings, 0 info")
+    status, out, _ = cli("check", str(doc.parents[1] / "analyses" / "x.yaml"))
+    assert status == 1
+    assert "not a requirement document" in out and "run `reqtool analyze`" in out
+
+
+def test_invalid_requirements_still_count(write: Write, cli: Cli) -> None:
+    import json
+
+    path = write("doc.yaml", "document: X\nrequirements:\n"
+                 "  - {id: A-1, kind: overshoot, max: 5 %}\n"
+                 "  - {id: A-2, kind: overshoot, max: 5 Hz}\n")
+    _, out, _ = cli("check", "--format", "json", str(path))
+    assert json.loads(out)["summary"]["requirements"] == 2
+
+
+def test_absurd_numbers_are_printed_readably(write: Write, cli: Cli) -> None:
+    path = write("doc.yaml", "document: X\nrequirements:\n"
+                 "  - {id: A-1, kind: vector_angle, max: 5 deg}\n"
+                 "  - {id: A-2, kind: slew_rate, min: 1e41 deg/s}\n"
+                 "  - {id: A-3, kind: bandwidth, min: 1e-300 Hz, amplitude: 1 deg}\n")
+    _, out, _ = cli("check", "--config", str(write("reqtool.toml", "required = []\n")),
+                    str(path))
+    assert "1.000e+41 °/s" in out and "0000000000" not in out

@@ -111,8 +111,11 @@ def test_finding_points_at_the_offending_field(write: Callable[[str, str], Path]
     result = run(write, body)
     [finding] = [f for f in result.findings if f.rule == "bandwidth-exceeds-slew-rate"]
     assert (finding.line, finding.column) == (12, 5)  # the `amplitude:` key
-    [reach] = [f for f in result.findings if f.rule == "bandwidth-reach"]
+    assert not [f for f in result.findings if f.rule == "bandwidth-reach"]  # said above
+    within = run(write, body.replace("0.3 deg", "0.2 deg"))
+    [reach] = [f for f in within.findings if f.rule == "bandwidth-reach"]
     assert (reach.line, reach.column) == (9, 5)  # the requirement's `- id:` item
+    assert "reachable up to ±0.239°" in reach.message
 
 
 def test_slew_rate_excess_within_tolerance_is_a_warning(

@@ -67,10 +67,11 @@ def test_workbook_reads_back(hostile: Path, tmp_path: Path) -> None:
     header = [c.value for c in requirements[1]]
     assert header[:3] == ["id", "document", "file"]
     rows = {r[0]: r for r in requirements.iter_rows(min_row=2, values_only=True)}
-    assert rows["VLS-TVC-2"][6] == "4 deg/s" and rows["VLS-TVC-2"][10] == "verified"
+    assert rows["VLS-TVC-2"][6] == "min 4 deg/s" and rows["VLS-TVC-2"][8] == "verified"
+    assert rows["VLS-TVC-7"][6] == "gain_margin 6 dB; phase_margin 45 deg"
     hostile_cell = next(c for c in requirements["E"] if c.value == HOSTILE_TITLE)
     assert hostile_cell.data_type == "s"  # stored as text, never as a formula
-    verdict_cell = next(c for c in requirements["K"] if c.value == "verified")
+    verdict_cell = next(c for c in requirements["I"] if c.value == "verified")
     assert verdict_cell.fill.fgColor.rgb.endswith("DAFBE1")
     documents = book["Documents"]
     assert [c.value for c in documents[1]][3:] == ["β_max [deg]", "ω_SR [deg/s]", "D_P [Hz]"]

@@ -150,3 +150,30 @@ def test_hierarchy_findings(project: Path) -> None:
     coverage = {c.parent: c for c in matrix.coverage}
     assert coverage["VLS-SYS-1"].verified_children == 4  # 6 children, 2 await a person
     assert not coverage["VLS-SYS-1"].covered
+
+
+def test_invalid_and_defective_requirements_are_not_verified(project: Path) -> None:
+    doc = project / "requirements" / "vls1.yaml"
+    text = doc.read_text().replace("min: 4 deg/s", "min: 3 deg/s")  # now VLS-TVC-3 exceeds it
+    text += "  - id: VLS-TVC-9\n    kind: overshoot\n    max: 5 Hz\n"
+    doc.write_text(text)
+    result = verify_project([project / "requirements"], plots=False)
+    by_id = {v.id: v for v in result.verdicts}
+    assert by_id["VLS-TVC-9"].verdict == "not verified"  # invalid, but still in the matrix
+    assert "unit-mismatch" in by_id["VLS-TVC-9"].problems[0]
+    band = by_id["VLS-TVC-3"]
+    assert all(link.status == "pass" for link in band.links)
+    assert band.verdict == "not verified"  # its links pass, but it contradicts VLS-TVC-2
+    assert "bandwidth-exceeds-slew-rate" in band.problems[0]
+
+
+def test_accept_only_the_named_requirements(project: Path) -> None:
+    verify_project([project / "requirements"], plots=False, accept=True,
+                   accept_ids=["VLS-TVC-6"])
+    after = verdicts(project)
+    assert after["VLS-TVC-6"] == "verified" and after["VLS-TVC-7"] == "not verified"
+    from reqtool.load.diagnostics import SourceError
+
+    with pytest.raises(SourceError, match="unknown requirement"):
+        verify_project([project / "requirements"], plots=False, accept=True,
+                       accept_ids=["NOPE"])
