@@ -114,3 +114,18 @@ criteria:
   attitude_error_limit: 5 deg
   wind_factor_search: {min: 1, max: 10, resolution: 0.01, scan_step: 0.25}
   margins: {slew_rate_factor: 1.5, uncertainty_factor: 1.0}   # paper §4.6: "a margin of safety"
+
+# Monte Carlo dispersions for `reqtool campaign` (issue 5): aerodynamics known to about
+# ±10-20 %, thrust-related coefficients to 5 %, the attitude gain to 3 %, and the wind factor
+# spread by 0.3 around the design profile. Engineering assumptions, not VLS-1 data.
+dispersions:
+  runs: 10000
+  seed: 1
+  vehicle:
+    mu_alpha: {std: 10 %}
+    Z_alpha: {distribution: uniform, half_width: 20 %}
+    mu_beta: {std: 5 %}
+  controller:
+    K_p: {std: 3 %}
+  wind:
+    factor: {std: 0.3}

@@ -18,6 +18,7 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, StrictStr, ValidationError, model_validator
 from pydantic_core import PydanticCustomError
 
+from reqtool.analyze.dispersion_spec import Dispersions
 from reqtool.load.diagnostics import Position, SourceError
 from reqtool.load.model import QuantityField
 from reqtool.load.quantities import (
@@ -276,6 +277,8 @@ class AnalysisSpec(_Strict):
     wind: Wind
     simulation: Simulation
     criteria: Criteria
+    dispersions: Dispersions | None = Field(
+        None, description="Monte Carlo inputs of `reqtool campaign` (dispersion_spec.py)")
 
 
 def load_spec(path: Path | str, display: str | None = None) -> tuple[AnalysisSpec, LoadedYaml]:
@@ -289,6 +292,10 @@ def load_spec(path: Path | str, display: str | None = None) -> tuple[AnalysisSpe
     except ValidationError as exc:
         raise _source_error(exc, loaded) from None
     check_tables(spec, loaded)
+    if spec.dispersions is not None:
+        from reqtool.analyze.dispersions import check_dispersions
+
+        check_dispersions(spec, loaded)
     return spec, loaded
 
 

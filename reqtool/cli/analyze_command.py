@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from pathlib import Path
 from typing import Any
@@ -24,6 +25,11 @@ def register(subparsers: Any) -> None:
     parser.add_argument("--out", metavar="DIR", default="out",
                         help="directory for CSV time series and SVG plots (default: out/)")
     parser.add_argument("--no-plots", action="store_true", help="write CSV only, no SVG")
+    parser.add_argument("--case", type=int, metavar="N", default=None,
+                        help="re-run campaign run N alone (its sampled inputs, see "
+                             "'reqtool campaign')")
+    parser.add_argument("--seed", type=int, default=None,
+                        help="with --case: the campaign's seed (default: the file's)")
     parser.set_defaults(run=run)
 
 
@@ -32,7 +38,15 @@ def run(args: argparse.Namespace) -> int:
     from reqtool.analyze.outputs import json_text, steps_table, write_outputs
     from reqtool.load.diagnostics import SourceError
 
-    result = run_analysis(args.path)
+    shown: dict[str, float] = {}
+    if args.case is not None:
+        from reqtool.analyze.campaign import run_case
+
+        if args.case < 0:
+            raise SourceError(args.path, "--case must be a run index >= 0")
+        result, shown = run_case(args.path, args.case, args.seed)
+    else:
+        result = run_analysis(args.path)
     try:
         text = json_text(result, []) if args.format == "json" else steps_table(result)
     except ValueError as exc:  # a non-finite number: never print NaN
@@ -44,7 +58,13 @@ def run(args: argparse.Namespace) -> int:
         raise SourceError(args.out, f"cannot write outputs: {exc.strerror or exc}") from None
     if args.format == "json":
         text = json_text(result, files)
+        if shown:
+            data = json.loads(text)
+            data["case"] = {"index": args.case, "inputs": shown}
+            text = json.dumps(data, indent=2, allow_nan=False)
     else:
+        if shown:
+            text += "\n  case inputs: " + ", ".join(f"{k} {v:.6g}" for k, v in shown.items())
         text += f"\n  wrote {len(files)} files under {args.out}/"
     sys.stdout.write(text + "\n")
     return 0

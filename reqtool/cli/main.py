@@ -16,8 +16,8 @@ from collections.abc import Sequence
 
 from reqtool import __version__
 
-COMMANDS = ("check", "analyze", "verify", "report", "envelope", "rules", "schema", "import",
-            "export")
+COMMANDS = ("check", "analyze", "campaign", "verify", "report", "envelope", "rules", "schema",
+            "import", "export")
 
 EXIT_OK, EXIT_FINDINGS, EXIT_INPUT = 0, 1, 2
 

@@ -1,0 +1,77 @@
+"""A campaign on an existing Dask distributed cluster (``--scheduler tcp://host:8786``).
+
+The plan (the pre-interpolated grid and the dispersions, about 1 MB) is scattered once to
+every worker; each chunk is one task whose key is (campaign token, chunk index), so a
+resubmitted or retried chunk is the same task. A worker that dies mid-chunk makes the
+scheduler run the chunk again elsewhere (``retries`` on top of Dask's own rescheduling);
+the client merges each chunk index once, so nothing is counted twice. A chunk of 1000 runs
+is about a second of work against a few milliseconds of task overhead and a ~0.3 MB result
+(the fixed-size sketches): well under 5 %. Unreachable scheduler: ``CampaignError`` after
+``CONNECT_TIMEOUT`` seconds.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+from reqtool.analyze.campaign import (
+    CampaignError,
+    CampaignPlan,
+    CampaignResult,
+    ChunkResult,
+    Progress,
+    chunks,
+    evaluate_chunk,
+)
+from reqtool.analyze.campaign_stats import CampaignStats
+
+CONNECT_TIMEOUT = 5.0
+RETRIES = 3
+
+ChunkFunction = Callable[[CampaignPlan, int, int, int], ChunkResult]
+
+
+def connect(address: str, timeout: float = CONNECT_TIMEOUT) -> Any:
+    """A ``dask.distributed.Client`` for ``address``, or CampaignError within ``timeout``."""
+    try:
+        from dask.distributed import Client
+    except ImportError:
+        raise CampaignError("--scheduler needs Dask: pip install 'reqtool[dask]'") from None
+    try:
+        return Client(address, timeout=timeout)  # type: ignore[no-untyped-call]
+    except Exception as exc:  # refused, timed out, not a Dask scheduler at all, ...
+        raise CampaignError(f"cannot reach the Dask scheduler at {address} within "
+                            f"{timeout:g} s ({type(exc).__name__}: {exc}); check the address "
+                            "and that the scheduler is running") from None
+
+
+def run_on_dask(plan: CampaignPlan, runs: int, chunk: int, address: str, *,
+                progress: Progress | None = None, timeout: float = CONNECT_TIMEOUT,
+                chunk_function: ChunkFunction = evaluate_chunk) -> CampaignResult:
+    from dask.distributed import as_completed
+
+    client = connect(address, timeout)
+    result = CampaignResult(plan, runs, CampaignStats(), where=f"dask {address}")
+    futures: list[Any] = []
+    try:
+        shared = client.scatter(plan, broadcast=True, hash=False)
+        token = f"reqtool-campaign-{plan.token}-{runs}-{chunk}"
+        futures = [client.submit(chunk_function, shared, index, start, stop,
+                                 key=f"{token}-{index}", retries=RETRIES, pure=False)
+                   for index, start, stop in chunks(runs, chunk)]
+        merged: set[int] = set()
+        for future in as_completed(futures):  # type: ignore[no-untyped-call]
+            done: ChunkResult = future.result()
+            if done.index in merged:  # pragma: no cover - as_completed yields each once
+                continue
+            merged.add(done.index)
+            result.stats.merge(done.stats)
+            if progress is not None:
+                progress(result.stats.runs, runs)
+    except KeyboardInterrupt:
+        result.interrupted = True
+        client.cancel(futures)
+    finally:
+        client.close()
+    return result

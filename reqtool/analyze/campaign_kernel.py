@@ -1,0 +1,136 @@
+"""The campaign's batched kernel: every sample of a chunk, its own grid, all cores.
+
+Per sample (numba ``prange``): copy the shared pre-interpolated grid and scale (or offset)
+only the dispersed columns, then fly ``pitch_loop.simulate`` twice without saturation, loss
+of control or rate limit, at wind factor 0 and 1, recording β(t) and the attitude error.
+Unsaturated, the loop is linear in the wind factor (Eqs. 14-15, PI + rate law, linear
+actuator, delay; RK4 of an affine system is affine), so for any factor f
+
+    β(t; f) = β_0(t) + f·(β_1(t) - β_0(t))      (and likewise the attitude error)
+
+exactly, up to rounding. That gives, from the two flights and without any search:
+
+* the **critical wind factor** f* (step 4): the smallest f at which |β(t; f)| reaches β_max
+  at some t, i.e. min over t of (±β_max - β_0)/(β_1 - β_0) on the side β moves to; until it
+  touches β_max the saturated flight is the unsaturated one, so this is exactly what the
+  six steps' scan and bisection bracket to their resolution;
+* the **required slew rate** (step 5): max |dβ/dt| (backward differences) at f*;
+* at the sample's own wind factor f_s: max |β| without saturation (the demand), and, when
+  that demand stays below β_max and the error below the limit, the flown max |dβ/dt|, max
+  attitude error and "control holds". Otherwise (saturation, loss of control, or a linear
+  flight that blew up) a third, saturated flight at f_s gives them exactly.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import numpy.typing as npt
+from numba import njit, prange
+
+from reqtool.physics import pitch_loop as pl
+
+FloatArray = npt.NDArray[np.float64]
+IntArray = npt.NDArray[np.int64]
+
+# Columns of the per-sample result.
+(R_STATUS, R_MAX_BETA, R_FLOWN_MAX_BETA, R_CRITICAL, R_REQUIRED_RATE, R_FLOWN_RATE,
+ R_FLOWN_ERROR, R_LINEAR_OK) = range(8)
+N_RESULTS = 8
+
+_INF = math.inf
+
+
+@njit(cache=True)
+def _sample(grid: FloatArray, columns: IntArray, scale: FloatArray, offset: FloatArray,
+            dt: float, n_steps: int, x0: FloatArray, wind_factor: float, beta_max: float,
+            actuator: int, omega: float, zeta: float, delay_steps: int, error_limit: float,
+            result: FloatArray) -> None:
+    g = grid.copy()
+    for j in range(columns.size):
+        c = columns[j]
+        s = scale[j]
+        o = offset[j]
+        for r in range(g.shape[0]):
+            g[r, c] = g[r, c] * s + o
+    out0 = np.empty((n_steps + 1, pl.N_OUTPUTS))
+    out1 = np.empty((n_steps + 1, pl.N_OUTPUTS))
+    st0, last0, _, _, _, _ = pl.simulate(g, dt, n_steps, x0, 0.0, _INF, actuator, omega,
+                                         zeta, delay_steps, _INF, _INF, out0, True)
+    st1, last1, _, _, _, _ = pl.simulate(g, dt, n_steps, x0, 1.0, _INF, actuator, omega,
+                                         zeta, delay_steps, _INF, _INF, out1, True)
+    last = min(last0, last1)
+    critical = _INF
+    for k in range(last + 1):
+        b0 = out0[k, pl.OUT_BETA]
+        bw = out1[k, pl.OUT_BETA] - b0
+        if abs(b0) >= beta_max:
+            critical = 0.0
+            break
+        if bw > 0.0:
+            f = (beta_max - b0) / bw
+        elif bw < 0.0:
+            f = (-beta_max - b0) / bw
+        else:
+            continue
+        if f < critical:
+            critical = f
+    fs = wind_factor
+    max_beta = 0.0
+    max_error = 0.0
+    rate_fs = 0.0
+    rate_critical = 0.0 if math.isfinite(critical) else math.nan
+    for k in range(last + 1):
+        b0 = out0[k, pl.OUT_BETA]
+        bw = out1[k, pl.OUT_BETA] - b0
+        beta = b0 + fs * bw
+        if abs(beta) > max_beta:
+            max_beta = abs(beta)
+        e0 = out0[k, pl.OUT_ERROR]
+        error = e0 + fs * (out1[k, pl.OUT_ERROR] - e0)
+        if abs(error) > max_error:
+            max_error = abs(error)
+        if k > 0:
+            p0 = out0[k - 1, pl.OUT_BETA]
+            pw = out1[k - 1, pl.OUT_BETA] - p0
+            rate = abs(beta - (p0 + fs * pw)) / dt
+            if rate > rate_fs:
+                rate_fs = rate
+            if math.isfinite(critical):
+                rate = abs((b0 + critical * bw) - (p0 + critical * pw)) / dt
+                if rate > rate_critical:
+                    rate_critical = rate
+    linear_ok = st0 == pl.STATUS_OK and st1 == pl.STATUS_OK
+    result[R_MAX_BETA] = max_beta
+    result[R_CRITICAL] = critical
+    result[R_REQUIRED_RATE] = rate_critical
+    result[R_LINEAR_OK] = 1.0 if linear_ok else 0.0
+    if linear_ok and max_beta < beta_max * (1.0 - 1e-9) and max_error <= error_limit:
+        result[R_STATUS] = pl.STATUS_OK
+        result[R_FLOWN_MAX_BETA] = max_beta
+        result[R_FLOWN_RATE] = rate_fs
+        result[R_FLOWN_ERROR] = max_error
+        return
+    scratch = np.empty((1, pl.N_OUTPUTS))
+    status, _, mb, me, mr, _ = pl.simulate(g, dt, n_steps, x0, fs, beta_max, actuator, omega,
+                                           zeta, delay_steps, _INF, error_limit, scratch,
+                                           False)
+    result[R_STATUS] = status
+    result[R_FLOWN_MAX_BETA] = mb
+    result[R_FLOWN_RATE] = mr
+    result[R_FLOWN_ERROR] = me
+
+
+@njit(cache=True, parallel=True)
+def campaign_batch(grid: FloatArray, columns: IntArray, scales: FloatArray,
+                   offsets: FloatArray, dt: float, n_steps: int, x0: FloatArray,
+                   wind_factors: FloatArray, beta_maxes: FloatArray, actuator: int,
+                   omegas: FloatArray, zetas: FloatArray, delays: IntArray,
+                   error_limit: float, results: FloatArray) -> None:
+    """Evaluate every sample: ``scales``/``offsets`` are (n, len(columns)) for the grid
+    columns listed in ``columns``; scalars per sample; ``results`` (n, N_RESULTS), SI/rad."""
+    for i in prange(wind_factors.size):
+        _sample(grid, columns, scales[i], offsets[i], dt, n_steps, x0, wind_factors[i],
+                beta_maxes[i], actuator, omegas[i], zetas[i], delays[i], error_limit,
+                results[i])

@@ -1,0 +1,97 @@
+"""What ``reqtool campaign`` prints: the statistics table (text) or the summary (JSON)."""
+
+from __future__ import annotations
+
+import json
+import math
+from typing import Any
+
+from reqtool.analyze.campaign import CampaignResult
+from reqtool.load.quantities import format_number
+
+# Metric -> (label, unit, percentile levels shown: the tail that matters).
+SHOWN = {
+    "max_deflection_deg": ("max |β| at the run's wind, unsaturated", "°",
+                           ("p50", "p90", "p99", "p99_7")),
+    "required_slew_rate_deg_s": ("required slew rate ω_SR (at critical factor)", " °/s",
+                                 ("p50", "p90", "p99", "p99_7")),
+    "slew_rate_at_wind_deg_s": ("max |dβ/dt| flown at the run's wind", " °/s",
+                                ("p50", "p90", "p99", "p99_7")),
+    "critical_wind_factor": ("critical wind factor (wind margin)", "",
+                             ("p50", "p10", "p1", "p0_3")),
+    "max_attitude_error_deg": ("max attitude error flown", "°",
+                               ("p50", "p90", "p99", "p99_7")),
+}
+
+
+def finite_json(value: Any) -> Any:
+    """Non-finite floats become None: the JSON never holds NaN or Infinity."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: finite_json(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [finite_json(v) for v in value]
+    return value
+
+
+def json_text(result: CampaignResult, include_timing: bool = True) -> str:
+    summary = result.summary()
+    if include_timing:
+        summary["elapsed_s"] = result.elapsed_s
+        summary["executed_on"] = result.where
+    return json.dumps(finite_json(summary), indent=2, allow_nan=False)
+
+
+def _n(value: float | None, digits: int = 4) -> str:
+    return "—" if value is None else format_number(value, digits)
+
+
+def text_report(result: CampaignResult) -> str:
+    s = result.summary()
+    state = "complete" if s["complete"] else (
+        f"INTERRUPTED: partial statistics of {s['runs_done']} of {s['runs_requested']} runs")
+    lines = [f"{s['analysis']}  ({s['file']})",
+             f"  campaign: {s['runs_done']} runs, seed {s['seed']} ({state})",
+             "  dispersed: " + "; ".join(s["dispersions"]), ""]
+    for name, (label, unit, levels) in SHOWN.items():
+        metric = s["metrics"][name]
+        if not metric["count"]:
+            lines.append(f"  {label}: no values")
+            continue
+        cells = []
+        for level in levels:
+            p = metric["percentiles"][level]
+            cells.append(f"{level.replace('_', '.')} {_n(p['value'])}{unit} "
+                         f"[{_n(p['ci_low'])}, {_n(p['ci_high'])}]")
+        lines.append(f"  {label}")
+        lines.append("      " + "   ".join(cells))
+        if metric["undefined"]:
+            lines.append(f"      ({metric['undefined']} runs without a value)")
+    lines.append("")
+    for name in ("lost_control", "saturated"):
+        p = s["probabilities"][name]
+        what = "loss of control" if name == "lost_control" else "saturation at β_max"
+        if p["probability"] is None:
+            continue
+        lines.append(f"  P({what}) = {_n(100 * p['probability'])} % ({p['count']} of "
+                     f"{p['runs']}; 95 % CI {_n(100 * p['ci_low'])}–{_n(100 * p['ci_high'])} %)")
+    if s["counters"]["numerical_failures"]:
+        lines.append(f"  numerical failures (blow-up): {s['counters']['numerical_failures']}")
+    lines.append("  [brackets: 95 % confidence intervals; — = needs more runs]")
+    lines.append("")
+    lines.append("  worst cases (re-run one alone: reqtool analyze "
+                 f"{s['file']} --case N --seed {s['seed']}):")
+    for name, (label, unit, _) in SHOWN.items():
+        worst = s["metrics"][name]["worst"][:3]
+        if worst:
+            shown = ", ".join(f"case {c['case']} ({_n(c['value'])}{unit})" for c in worst)
+            lines.append(f"    {label}: {shown}")
+    if s["lost_control_cases"]:
+        lines.append("    loss of control: " + ", ".join(
+            f"case {i}" for i in s["lost_control_cases"]))
+    lines.append("")
+    rate = s["runs_done"] / result.elapsed_s if result.elapsed_s > 0 else 0.0
+    lines.append(f"  {s['runs_done']} runs in {result.elapsed_s:.2f} s ({rate:.0f} runs/s, "
+                 f"{result.where}); inputs sha256 {s['fingerprint']}")
+    return "\n".join(lines)

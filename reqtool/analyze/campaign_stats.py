@@ -1,0 +1,259 @@
+"""Streaming campaign statistics in flat memory, mergeable exactly in any order.
+
+Each metric keeps a fixed log-spaced histogram (``BINS_PER_DECADE`` bins per decade from
+``LOW`` to ``HIGH``, plus an underflow bin holding zeros and an overflow bin), the exact min
+and max, and a fixed-point integer sum for the mean. Counts and integer sums add exactly,
+so the merged statistics are identical whatever the chunking, the number of workers or the
+order in which chunks arrive. 10⁶ runs take the same memory as 10⁴.
+
+A percentile q_p is read from the histogram at the bin holding the order statistic of rank
+⌈p·n⌉ (geometric bin middle, clamped to [min, max]; relative error below
+``RELATIVE_BIN_ERROR``). Its 95 % confidence interval is the distribution-free
+order-statistic interval [X_(l), X_(u)] with l, u from Binomial(n, p) quantiles
+(P(l <= B < u) >= 95 %), widened outwards to the bins' edges (so still >= 95 %). When n is
+too small for a bound (l < 1 or u > n) the bound is None: "needs more runs".
+The worst ``WORST`` runs of each metric are kept with their run index and sampled inputs.
+Probabilities get a Clopper-Pearson (exact binomial) 95 % interval.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+FloatArray = npt.NDArray[np.float64]
+
+LOW, HIGH, BINS_PER_DECADE = 1e-4, 1e4, 1000
+N_BINS = round(math.log10(HIGH / LOW) * BINS_PER_DECADE)
+RELATIVE_BIN_ERROR = 10 ** (0.5 / BINS_PER_DECADE) - 1
+FIXED_POINT = 2**20
+WORST = 10
+LEVELS = (0.003, 0.01, 0.1, 0.5, 0.9, 0.99, 0.997)
+CONFIDENCE = 0.95
+
+
+def level_name(level: float) -> str:
+    """0.997 -> 'p99_7', 0.5 -> 'p50', 0.003 -> 'p0_3'."""
+    return "p" + f"{100 * level:g}".replace(".", "_")
+
+
+@dataclass(slots=True)
+class Sketch:
+    """Histogram of one non-negative metric; NaN values are counted apart."""
+
+    counts: npt.NDArray[np.int64] = field(
+        default_factory=lambda: np.zeros(N_BINS + 2, dtype=np.int64))
+    minimum: float = math.inf
+    maximum: float = -math.inf
+    fixed_sum: int = 0  # Σ round(x·2²⁰) of finite values
+    undefined: int = 0  # NaN values (not in the histogram)
+
+    @property
+    def count(self) -> int:
+        return int(self.counts.sum())
+
+    def add(self, values: FloatArray) -> None:
+        values = np.asarray(values, dtype=np.float64)
+        nan = np.isnan(values)
+        self.undefined += int(nan.sum())
+        values = values[~nan]
+        if not values.size:
+            return
+        self.minimum = min(self.minimum, float(values.min()))
+        self.maximum = max(self.maximum, float(values.max()))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            position = np.floor(np.log10(np.maximum(values, 0.0) / LOW) * BINS_PER_DECADE)
+        index = np.where(values < LOW, 0, np.where(values >= HIGH, N_BINS + 1,
+                                                   np.clip(position, 0, N_BINS - 1) + 1))
+        self.counts += np.bincount(index.astype(np.int64), minlength=N_BINS + 2)
+        finite = values[np.isfinite(values)]
+        clipped = np.clip(finite, -1e9, 1e9)
+        self.fixed_sum += int(np.round(clipped * FIXED_POINT).astype(np.int64).sum(
+            dtype=np.int64))
+
+    def merge(self, other: Sketch) -> None:
+        self.counts += other.counts
+        self.minimum = min(self.minimum, other.minimum)
+        self.maximum = max(self.maximum, other.maximum)
+        self.fixed_sum += other.fixed_sum
+        self.undefined += other.undefined
+
+    def _edges(self, index: int) -> tuple[float, float]:
+        if index == 0:
+            return self.minimum, min(LOW, self.maximum)
+        if index == N_BINS + 1:
+            return max(HIGH, self.minimum), self.maximum
+        low = LOW * 10 ** ((index - 1) / BINS_PER_DECADE)
+        high = LOW * 10 ** (index / BINS_PER_DECADE)
+        return max(low, self.minimum), min(high, self.maximum)
+
+    def _bin_of_rank(self, rank: int) -> int:
+        return int(np.searchsorted(np.cumsum(self.counts), rank))
+
+    def order_statistic(self, rank: int) -> tuple[float, float]:
+        """Bounds of the rank-th smallest value (1-based)."""
+        return self._edges(self._bin_of_rank(rank))
+
+    def percentile(self, level: float) -> dict[str, float | None]:
+        """Estimate and 95 % CI of the ``level`` quantile."""
+        from scipy.stats import binom
+
+        n = self.count
+        if n == 0:
+            return {"value": None, "ci_low": None, "ci_high": None}
+        rank = max(1, math.ceil(level * n))
+        low, high = self.order_statistic(rank)
+        value = math.sqrt(low * high) if low > 0 and math.isfinite(high) else low
+        tail = (1.0 - CONFIDENCE) / 2
+        lower_rank = int(binom.ppf(tail, n, level))
+        upper_rank = int(binom.ppf(1.0 - tail, n, level)) + 1
+        ci_low = self.order_statistic(lower_rank)[0] if lower_rank >= 1 else None
+        ci_high = self.order_statistic(upper_rank)[1] if upper_rank <= n else None
+        return {"value": value, "ci_low": ci_low, "ci_high": ci_high}
+
+    def mean(self) -> float | None:
+        finite = self.count - int(self.counts[-1]) if self.maximum == math.inf else self.count
+        return self.fixed_sum / FIXED_POINT / finite if finite else None
+
+    def nbytes(self) -> int:
+        return int(self.counts.nbytes) + 32
+
+
+def clopper_pearson(successes: int, trials: int) -> tuple[float, float]:
+    """Exact binomial 95 % interval of a probability."""
+    from scipy.stats import beta
+
+    if trials == 0:
+        return 0.0, 1.0
+    tail = (1.0 - CONFIDENCE) / 2
+    low = 0.0 if successes == 0 else float(beta.ppf(tail, successes, trials - successes + 1))
+    high = 1.0 if successes == trials else float(
+        beta.ppf(1.0 - tail, successes + 1, trials - successes))
+    return low, high
+
+
+@dataclass(frozen=True, slots=True)
+class Case:
+    """One run kept among the worst: its index, the metric value, all its results and its
+    sampled inputs (so that ``reqtool analyze --case INDEX`` re-runs it)."""
+
+    index: int
+    value: float
+    results: dict[str, float]
+    inputs: dict[str, float]
+
+
+@dataclass(slots=True)
+class Worst:
+    """The ``WORST`` runs with the highest (or lowest) value of one metric; ties by index."""
+
+    highest: bool
+    cases: list[Case] = field(default_factory=list)
+
+    def _key(self, case: Case) -> tuple[float, int]:
+        value = case.value if not math.isnan(case.value) else -math.inf
+        return (-value if self.highest else value, case.index)
+
+    def offer(self, cases: list[Case]) -> None:
+        pool = [c for c in self.cases + cases if not math.isnan(c.value)]
+        self.cases = sorted(pool, key=self._key)[:WORST]
+
+
+# Metrics: name -> (worst direction is high?, description).
+METRICS: dict[str, tuple[bool, str]] = {
+    "max_deflection_deg": (True, "max |β| at the run's wind factor, without saturation "
+                                 "(the deflection the vehicle asks for; step 2)"),
+    "required_slew_rate_deg_s": (True, "max |dβ/dt| at the run's critical wind factor "
+                                       "(step 5: the ω_SR this vehicle needs)"),
+    "slew_rate_at_wind_deg_s": (True, "max |dβ/dt| flown at the run's wind factor, "
+                                      "saturated at β_max"),
+    "critical_wind_factor": (False, "wind factor at which max |β| first reaches β_max "
+                                    "(step 4; the wind margin)"),
+    "max_attitude_error_deg": (True, "max |θ - θ_ref| flown at the run's wind factor"),
+}
+COUNTERS = ("lost_control", "saturated", "numerical_failures", "no_critical_factor")
+
+
+@dataclass(slots=True)
+class CampaignStats:
+    """Everything a campaign keeps: per-metric sketches, counters and the worst cases."""
+
+    runs: int = 0
+    sketches: dict[str, Sketch] = field(
+        default_factory=lambda: {name: Sketch() for name in METRICS})
+    counters: dict[str, int] = field(default_factory=lambda: dict.fromkeys(COUNTERS, 0))
+    worst: dict[str, Worst] = field(
+        default_factory=lambda: {name: Worst(high) for name, (high, _) in METRICS.items()})
+    lost_control_cases: list[int] = field(default_factory=list)  # first WORST indices
+
+    def add(self, start: int, metrics: dict[str, FloatArray], flags: dict[str, Any],
+            inputs: dict[str, FloatArray]) -> None:
+        """Add runs start .. start + n - 1 (``metrics`` and ``flags`` arrays of length n)."""
+        n = len(next(iter(metrics.values())))
+        self.runs += n
+        for name, values in metrics.items():
+            self.sketches[name].add(values)
+            high = METRICS[name][0]
+            order = np.argsort(-values if high else values, kind="stable")
+            chosen = [int(i) for i in order[:WORST] if not math.isnan(values[i])]
+            self.worst[name].offer([self._case(start, i, name, metrics, inputs)
+                                    for i in chosen])
+        for name in COUNTERS:
+            self.counters[name] += int(np.count_nonzero(flags[name]))
+        lost = np.flatnonzero(flags["lost_control"])[:WORST]
+        self.lost_control_cases = sorted(self.lost_control_cases + [start + int(i)
+                                                                    for i in lost])[:WORST]
+
+    @staticmethod
+    def _case(start: int, i: int, name: str, metrics: dict[str, FloatArray],
+              inputs: dict[str, FloatArray]) -> Case:
+        return Case(start + i, float(metrics[name][i]),
+                    {k: float(v[i]) for k, v in metrics.items()},
+                    {k: float(v[i]) for k, v in inputs.items()})
+
+    def merge(self, other: CampaignStats) -> None:
+        self.runs += other.runs
+        for name, sketch in other.sketches.items():
+            self.sketches[name].merge(sketch)
+            self.worst[name].offer(other.worst[name].cases)
+        for name, count in other.counters.items():
+            self.counters[name] += count
+        self.lost_control_cases = sorted(self.lost_control_cases
+                                         + other.lost_control_cases)[:WORST]
+
+    def nbytes(self) -> int:
+        """Bytes of the sketches: fixed, whatever the number of runs."""
+        return sum(s.nbytes() for s in self.sketches.values())
+
+    def kept_cases(self) -> int:
+        """Runs kept with their inputs: at most WORST per metric plus WORST lost-control."""
+        return sum(len(w.cases) for w in self.worst.values()) + len(self.lost_control_cases)
+
+    def summary(self) -> dict[str, Any]:
+        """JSON-ready: per metric the percentiles with CIs, mean, min, max; probabilities."""
+        metrics: dict[str, Any] = {}
+        for name, sketch in self.sketches.items():
+            metrics[name] = {
+                "description": METRICS[name][1],
+                "count": sketch.count, "undefined": sketch.undefined,
+                "min": sketch.minimum if sketch.count else None,
+                "max": sketch.maximum if sketch.count else None,
+                "mean": sketch.mean(),
+                "percentiles": {level_name(p): sketch.percentile(p) for p in LEVELS},
+                "worst": [{"case": c.index, "value": c.value, "results": c.results,
+                           "inputs": c.inputs} for c in self.worst[name].cases],
+            }
+        flown = self.runs - self.counters["numerical_failures"]
+        probabilities = {}
+        for name in ("lost_control", "saturated"):
+            low, high = clopper_pearson(self.counters[name], flown)
+            probabilities[name] = {"count": self.counters[name], "runs": flown,
+                                   "probability": self.counters[name] / flown if flown else None,
+                                   "ci_low": low, "ci_high": high}
+        return {"runs": self.runs, "metrics": metrics, "probabilities": probabilities,
+                "counters": dict(self.counters),
+                "lost_control_cases": list(self.lost_control_cases)}

@@ -1,0 +1,116 @@
+"""The ``dispersions:`` section of an analysis file: what a Monte Carlo campaign varies.
+
+Each dispersed input names a distribution and its spread. A spread in percent (``10 %``) is
+*relative* (the input is multiplied by 1 + δ); a spread in the input's own unit
+(``0.3 1/s^2``, ``0.05 deg``, or a plain number for the dimensionless wind factor and
+damping) is *absolute* (δ is added). ``normal`` takes ``std``, ``uniform`` takes
+``half_width`` (δ uniform on ±half_width). A vehicle coefficient or gain is dispersed as one
+factor (or offset) over its whole table: a vehicle whose aerodynamics are 10 % off is off
+over the whole flight. An optional correlation matrix couples the inputs it names (a
+Gaussian copula: uniform inputs get the rank correlation of the normal one). Spreads are
+checked with units and positions by ``reqtool.analyze.dispersions.check_dispersions``.
+
+    dispersions:
+      runs: 10000
+      seed: 1
+      vehicle:
+        mu_alpha: {std: 10 %}
+        Z_alpha: {distribution: uniform, half_width: 20 %}
+      controller:
+        K_p: {std: 3 %}
+      actuator:
+        beta_max: {std: 0.05 deg}
+      wind:
+        factor: {std: 0.3}
+      correlation:
+        names: [vehicle.mu_alpha, vehicle.Z_alpha]
+        matrix: [[1, 0.8], [0.8, 1]]
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, StrictStr, model_validator
+from pydantic_core import PydanticCustomError
+
+Spread = StrictStr | float
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, str_strip_whitespace=True)
+
+
+class Dispersion(_Strict):
+    distribution: Literal["normal", "uniform"] = "normal"
+    std: Spread | None = Field(None, description="normal: standard deviation ('10 %' relative, "
+                                                 "or in the input's unit: absolute)")
+    half_width: Spread | None = Field(None, description="uniform: δ on ±half_width")
+
+    @model_validator(mode="after")
+    def _spread(self) -> Dispersion:
+        wanted, other = ("std", "half_width") if self.distribution == "normal" else (
+            "half_width", "std")
+        if getattr(self, wanted) is None or getattr(self, other) is not None:
+            raise PydanticCustomError(
+                "invalid_value", f"a {self.distribution} dispersion takes '{wanted}' "
+                f"(not '{other}')")
+        return self
+
+    @property
+    def spread(self) -> Spread:
+        value = self.std if self.distribution == "normal" else self.half_width
+        assert value is not None
+        return value
+
+
+class VehicleDispersions(_Strict):
+    u: Dispersion | None = None
+    Z_alpha: Dispersion | None = None
+    Z_beta: Dispersion | None = None
+    mu_alpha: Dispersion | None = None
+    mu_beta: Dispersion | None = None
+    mu_q: Dispersion | None = None
+
+
+class ControllerDispersions(_Strict):
+    K_p: Dispersion | None = None
+    K_i: Dispersion | None = None
+    K_d: Dispersion | None = None
+
+
+class ActuatorDispersions(_Strict):
+    beta_max: Dispersion | None = None
+    bandwidth: Dispersion | None = None
+    damping: Dispersion | None = None
+    delay: Dispersion | None = None
+
+
+class WindDispersions(_Strict):
+    factor: Dispersion | None = None
+
+
+class Correlation(_Strict):
+    names: list[StrictStr] = Field(min_length=2, description="e.g. vehicle.mu_alpha")
+    matrix: list[list[float]] = Field(description="Symmetric, unit diagonal, PSD")
+
+
+class Dispersions(_Strict):
+    runs: int = Field(1000, ge=1, le=100_000_000, description="Default of --runs")
+    seed: int = Field(1, ge=0, description="Default of --seed")
+    vehicle: VehicleDispersions = VehicleDispersions()
+    controller: ControllerDispersions = ControllerDispersions()
+    actuator: ActuatorDispersions = ActuatorDispersions()
+    wind: WindDispersions = WindDispersions()
+    correlation: Correlation | None = None
+
+    def items(self) -> list[tuple[str, Dispersion]]:
+        """(``section.field``, dispersion) of every dispersed input, in file-model order."""
+        found: list[tuple[str, Dispersion]] = []
+        for section in ("vehicle", "controller", "actuator", "wind"):
+            group = getattr(self, section)
+            for name in type(group).model_fields:
+                value = getattr(group, name)
+                if value is not None:
+                    found.append((f"{section}.{name}", value))
+        return found

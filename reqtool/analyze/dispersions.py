@@ -1,0 +1,259 @@
+"""Dispersions as numbers: checked spreads in SI, the correlation factor, reproducible samples.
+
+``check_dispersions`` turns every defect of the ``dispersions:`` section into one positioned
+``SourceError``; ``dispersion_plan`` gives the ``Parameter`` list the campaign samples.
+
+Sampling is counter-based so that run *i* always gets the same inputs, whatever the chunk
+or worker that draws it: a Philox generator keyed by ``SeedSequence(seed)`` is advanced to
+run *i*'s own block of counters (one block of four 64-bit words per four inputs), the words
+become uniforms in (0, 1), then standard normals by the inverse normal CDF, then correlated
+normals z = L·n with L·Lᵀ = C. A normal input takes δ = σ·z; a uniform input takes
+δ = h·(2Φ(z) - 1) (Gaussian copula).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from reqtool.analyze.dispersion_spec import Dispersion
+from reqtool.analyze.spec import AnalysisSpec
+from reqtool.load.diagnostics import SourceError
+from reqtool.load.quantities import (
+    ACCELERATION,
+    ACCELERATION_PER_ANGLE,
+    ANGLE,
+    ATTITUDE_GAIN,
+    DURATION,
+    FREQUENCY,
+    PER_SECOND,
+    PER_SECOND_SQUARED,
+    SPEED,
+    QuantityError,
+    QuantityKind,
+    parse_quantity,
+)
+from reqtool.load.yaml_reader import LoadedYaml
+from reqtool.physics import pitch_loop as pl
+
+FloatArray = npt.NDArray[np.float64]
+
+# What each dispersible input is: its unit kinds (None: dimensionless) and, for table
+# inputs, the kernel grid column it scales.
+KINDS: dict[str, tuple[tuple[QuantityKind, ...] | None, int | None]] = {
+    "vehicle.u": ((SPEED,), pl.U),
+    "vehicle.Z_alpha": ((ACCELERATION_PER_ANGLE, ACCELERATION), pl.Z_ALPHA),
+    "vehicle.Z_beta": ((ACCELERATION_PER_ANGLE, ACCELERATION), pl.Z_BETA),
+    "vehicle.mu_alpha": ((PER_SECOND_SQUARED,), pl.MU_ALPHA),
+    "vehicle.mu_beta": ((PER_SECOND_SQUARED,), pl.MU_BETA),
+    "vehicle.mu_q": ((PER_SECOND,), pl.MU_Q),
+    "controller.K_p": ((ATTITUDE_GAIN,), pl.K_P),
+    "controller.K_i": ((PER_SECOND,), pl.K_I),
+    "controller.K_d": ((DURATION,), pl.K_D),
+    "actuator.beta_max": ((ANGLE,), None),
+    "actuator.bandwidth": ((FREQUENCY,), None),
+    "actuator.damping": (None, None),
+    "actuator.delay": ((DURATION,), None),
+    "wind.factor": (None, None),
+}
+
+
+@dataclass(frozen=True, slots=True)
+class Parameter:
+    """One dispersed input. ``spread`` is σ (normal) or h (uniform): a fraction when
+    ``relative``, else in the input's canonical unit (deg, Hz, s, SI/rad for tables)."""
+
+    name: str
+    distribution: str  # "normal" or "uniform"
+    relative: bool
+    spread: float
+    column: int | None  # kernel grid column for a table input
+    nominal: float  # scalar inputs: the file's value (canonical unit); tables: nan
+
+    def describe(self) -> str:
+        what = "σ" if self.distribution == "normal" else "±"
+        amount = f"{100 * self.spread:g} %" if self.relative else f"{self.spread:g}"
+        return f"{self.name}: {self.distribution} {what} {amount}"
+
+
+def _fail(loaded: LoadedYaml, path: tuple[str | int, ...], message: str) -> SourceError:
+    where = ".".join(str(p) for p in ("dispersions", *path))
+    return SourceError(loaded.file, f"{where}: {message}",
+                       loaded.position(("dispersions", *path))
+                       or loaded.position(("dispersions",)))
+
+
+def _nominal(spec: AnalysisSpec, name: str) -> float:
+    act = spec.actuator
+    values = {"actuator.beta_max": act.beta_max.value,
+              "actuator.bandwidth": act.bandwidth.value if act.bandwidth else math.nan,
+              "actuator.damping": act.damping if act.damping is not None else math.nan,
+              "actuator.delay": act.delay.value if act.delay else 0.0,
+              "wind.factor": spec.wind.factor}
+    return values.get(name, math.nan)
+
+
+def _parameter(spec: AnalysisSpec, loaded: LoadedYaml, name: str, item: Dispersion,
+               ) -> Parameter:
+    section, field = name.split(".")
+    key = "std" if item.distribution == "normal" else "half_width"
+    path = (section, field, key)
+    label = "standard deviation" if key == "std" else "half width"
+    kinds, column = KINDS[name]
+    raw = item.spread
+    if isinstance(raw, str) and (raw.endswith("%") or raw.endswith("percent")):
+        try:
+            number = float(raw.rstrip("%").removesuffix("percent").strip())
+        except ValueError:
+            raise _fail(loaded, path, f"'{raw}' is not a number followed by '%'") from None
+        relative, value = True, number / 100.0
+    elif isinstance(raw, str):
+        if kinds is None:
+            raise _fail(loaded, path, f"'{raw}': {name} is dimensionless; give a plain number "
+                        "(absolute) or a percentage (relative)")
+        try:
+            value = parse_quantity(raw, kinds, minimum=None).value
+        except QuantityError as exc:
+            raise _fail(loaded, path, exc.message + "; or give a percentage (relative)"
+                        ) from None
+        relative = False
+    else:
+        if kinds is not None:
+            raise _fail(loaded, path, f"{raw!r} has no unit; give it in {kinds[0].name} (e.g. "
+                        f"'{raw} {kinds[0].canonical}', absolute) or in % (relative)")
+        relative, value = False, float(raw)
+    if not math.isfinite(value):
+        raise _fail(loaded, path, f"the {label} must be finite")
+    if value < 0:
+        raise _fail(loaded, path, f"negative {label} ({raw}); give a spread >= 0")
+    nominal = _nominal(spec, name)
+    if name == "actuator.bandwidth" and spec.actuator.bandwidth is None:
+        raise _fail(loaded, (section, field), "the actuator has no bandwidth (an ideal "
+                    "actuator); give actuator.bandwidth or drop this dispersion")
+    if name == "actuator.damping" and spec.actuator.damping is None:
+        raise _fail(loaded, (section, field), "the actuator has no damping (only a "
+                    "second_order actuator has); drop this dispersion")
+    if relative and name == "actuator.delay" and nominal == 0.0:
+        raise _fail(loaded, path, "actuator.delay is not given (zero): a relative spread of "
+                    "zero is zero; give an absolute spread in s")
+    return Parameter(name, item.distribution, relative, value, column, nominal)
+
+
+def dispersion_plan(spec: AnalysisSpec, loaded: LoadedYaml,
+                    ) -> tuple[list[Parameter], FloatArray]:
+    """The dispersed inputs and the correlation factor L (identity without a matrix)."""
+    dispersions = spec.dispersions
+    if dispersions is None:
+        raise SourceError(loaded.file, "no 'dispersions:' section: a campaign needs one, "
+                          "e.g. 'dispersions: {vehicle: {mu_alpha: {std: 10 %}}}'",
+                          loaded.position(()))
+    parameters = [_parameter(spec, loaded, name, item) for name, item in dispersions.items()]
+    if not parameters:
+        raise _fail(loaded, (), "nothing is dispersed; give at least one input, e.g. "
+                    "'vehicle: {mu_alpha: {std: 10 %}}'")
+    factor = np.eye(len(parameters))
+    if dispersions.correlation is not None:
+        factor = _correlation_factor(parameters, dispersions.correlation.names,
+                                     dispersions.correlation.matrix, loaded)
+    return parameters, factor
+
+
+def _correlation_factor(parameters: list[Parameter], names: list[str],
+                        matrix: list[list[float]], loaded: LoadedYaml) -> FloatArray:
+    index = {p.name: i for i, p in enumerate(parameters)}
+    for position, name in enumerate(names):
+        if name not in index:
+            known = ", ".join(index)
+            raise _fail(loaded, ("correlation", "names", position),
+                        f"'{name}' is not a dispersed input; dispersed: {known}")
+        if names.index(name) != position:
+            raise _fail(loaded, ("correlation", "names", position), f"'{name}' is listed twice")
+    size = len(names)
+    if len(matrix) != size or any(len(row) != size for row in matrix):
+        raise _fail(loaded, ("correlation", "matrix"),
+                    f"must be {size} × {size} (one row and column per name)")
+    c = np.array(matrix, dtype=np.float64)
+    for i in range(size):
+        for j in range(size):
+            where = ("correlation", "matrix", i, j)
+            if not math.isfinite(c[i, j]) or abs(c[i, j]) > 1:
+                raise _fail(loaded, where, f"{c[i, j]:g} is not a correlation in [-1, 1]")
+            if i == j and c[i, j] != 1.0:
+                raise _fail(loaded, where, "the diagonal must be 1")
+            if c[i, j] != c[j, i]:
+                raise _fail(loaded, where, f"not symmetric ({c[i, j]:g} vs [{j}][{i}] = "
+                            f"{c[j, i]:g})")
+    eigenvalues, vectors = np.linalg.eigh(c)
+    if eigenvalues[0] < -1e-9:
+        raise _fail(loaded, ("correlation", "matrix"), "not positive semi-definite (smallest "
+                    f"eigenvalue {eigenvalues[0]:.3g}): these correlations cannot hold "
+                    "together; weaken the largest ones")
+    root = vectors * np.sqrt(np.clip(eigenvalues, 0.0, None))  # root @ root.T == c
+    full = np.eye(len(parameters))
+    chosen = [index[name] for name in names]
+    full[np.ix_(chosen, chosen)] = root
+    return np.asarray(full, dtype=np.float64)
+
+
+def check_dispersions(spec: AnalysisSpec, loaded: LoadedYaml) -> None:
+    """Validate the ``dispersions:`` section (called by ``load_spec``)."""
+    dispersion_plan(spec, loaded)
+
+
+def philox_key(seed: int) -> npt.NDArray[np.uint64]:
+    return np.asarray(np.random.SeedSequence(seed).generate_state(2, np.uint64), dtype=np.uint64)
+
+
+def standard_normals(seed: int, start: int, stop: int, count: int) -> FloatArray:
+    """Independent N(0, 1) draws, (stop - start, count): row i is run start + i's, the same
+    whatever ``start`` (counter-based Philox keyed by the seed)."""
+    from scipy.special import ndtri
+
+    block = max(1, math.ceil(count / 4))  # Philox counters per run (four words each)
+    generator = np.random.Philox(key=philox_key(seed))
+    generator.advance(start * block)
+    raw = generator.random_raw((stop - start) * block * 4).reshape(stop - start, block * 4)
+    uniform = ((raw[:, :count] >> np.uint64(11)).astype(np.float64) + 0.5) * 2.0**-53
+    return np.asarray(ndtri(uniform), dtype=np.float64)
+
+
+def sample_deltas(parameters: list[Parameter], factor: FloatArray, seed: int, start: int,
+                  stop: int) -> FloatArray:
+    """δ of every parameter for runs [start, stop): (stop - start, len(parameters))."""
+    from scipy.special import ndtr
+
+    z = standard_normals(seed, start, stop, len(parameters)) @ factor.T
+    deltas = np.empty_like(z)
+    for j, parameter in enumerate(parameters):
+        if parameter.distribution == "normal":
+            deltas[:, j] = parameter.spread * z[:, j]
+        else:
+            deltas[:, j] = parameter.spread * (2.0 * ndtr(z[:, j]) - 1.0)
+    return deltas
+
+
+def sampled_values(parameters: list[Parameter], deltas: FloatArray) -> dict[str, FloatArray]:
+    """What a user reads for each run: the table factor (×) or offset, or the scalar's value.
+    Keys: ``name`` plus ``' ×'`` (relative table), ``' +'`` (absolute table) or nothing."""
+    shown: dict[str, FloatArray] = {}
+    for j, p in enumerate(parameters):
+        if p.column is not None:
+            shown[p.name + (" ×" if p.relative else " +")] = (
+                1.0 + deltas[:, j] if p.relative else deltas[:, j])
+        else:
+            shown[p.name] = apply_scalar(p, deltas[:, j])
+    return shown
+
+
+_FLOORS = {"actuator.beta_max": 1e-9, "actuator.bandwidth": 1e-9, "actuator.damping": 0.0,
+           "actuator.delay": 0.0, "wind.factor": 0.0}
+
+
+def apply_scalar(parameter: Parameter, delta: FloatArray) -> FloatArray:
+    """A scalar input's sampled values, floored at its physical bound (a negative delay,
+    wind factor or β_max is clipped, not flown)."""
+    value = parameter.nominal * (1.0 + delta) if parameter.relative else parameter.nominal + delta
+    return np.asarray(np.maximum(value, _FLOORS[parameter.name]), dtype=np.float64)

@@ -1,0 +1,116 @@
+"""Every bad ``dispersions:`` input gives one line `file:line:col: message`, exit 2."""
+
+from __future__ import annotations
+
+import copy
+import re
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from tests.campaign.helpers import DISPERSIONS, campaign_file
+
+LOCATION = re.compile(r"^(?P<file>[^:]+):(?P<line>\d+):(?P<col>\d+): (?P<message>.+)$")
+
+
+def _error(cli: Any, path: Path, command: str = "campaign") -> tuple[str, str]:
+    status, out, err = cli(command, str(path), "--runs", "10")
+    assert status == 2, (out, err)
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in err, err
+    match = LOCATION.match(lines[0])
+    assert match is not None, lines[0]
+    assert match["file"] == str(path)
+    text = path.read_text(encoding="utf-8").splitlines()[int(match["line"]) - 1]
+    return match["message"], text
+
+
+def _with(**section: Any) -> dict[str, Any]:
+    data = copy.deepcopy(DISPERSIONS)
+    data.pop("correlation")
+    data.update(section)
+    return data
+
+
+def test_a_dispersion_on_a_field_that_does_not_exist(cli: Any, tmp_path: Path) -> None:
+    path = campaign_file(tmp_path, _with(vehicle={"mu_alfa": {"std": "10 %"}}))
+    message, line = _error(cli, path)
+    assert "unknown field 'dispersions.vehicle.mu_alfa'" in message
+    assert "did you mean 'mu_alpha'" in message
+    assert "mu_alfa" in line
+
+
+def test_a_negative_standard_deviation(cli: Any, tmp_path: Path) -> None:
+    path = campaign_file(tmp_path, _with(vehicle={"mu_alpha": {"std": "-10 %"}}))
+    message, line = _error(cli, path)
+    assert message.startswith("dispersions.vehicle.mu_alpha.std: negative standard deviation")
+    assert "-10 %" in line
+
+
+def test_a_negative_absolute_half_width(cli: Any, tmp_path: Path) -> None:
+    path = campaign_file(tmp_path, _with(
+        actuator={"beta_max": {"distribution": "uniform", "half_width": "-0.1 deg"}}))
+    message, _ = _error(cli, path)
+    assert "actuator.beta_max.half_width: negative half width" in message
+
+
+def test_a_correlation_matrix_that_is_not_psd(cli: Any, tmp_path: Path) -> None:
+    data = _with(correlation={
+        "names": ["vehicle.mu_alpha", "vehicle.Z_alpha", "vehicle.mu_beta"],
+        "matrix": [[1, 0.9, 0.9], [0.9, 1, -0.9], [0.9, -0.9, 1]]})
+    path = campaign_file(tmp_path, data)
+    message, line = _error(cli, path)
+    assert "correlation.matrix: not positive semi-definite" in message
+    assert "smallest eigenvalue -0.8" in message
+    assert "matrix" in line
+
+
+@pytest.mark.parametrize(("correlation", "expected"), [
+    ({"names": ["vehicle.mu_alpha", "vehicle.mu_q"], "matrix": [[1, 0], [0, 1]]},
+     "'vehicle.mu_q' is not a dispersed input"),
+    ({"names": ["vehicle.mu_alpha", "vehicle.Z_alpha"], "matrix": [[1, 0.5], [0.4, 1]]},
+     "not symmetric"),
+    ({"names": ["vehicle.mu_alpha", "vehicle.Z_alpha"], "matrix": [[1, 1.5], [1.5, 1]]},
+     "is not a correlation in [-1, 1]"),
+    ({"names": ["vehicle.mu_alpha", "vehicle.Z_alpha"], "matrix": [[1, 0.5]]},
+     "must be 2 × 2"),
+])
+def test_other_correlation_defects(cli: Any, tmp_path: Path, correlation: dict[str, Any],
+                                   expected: str) -> None:
+    path = campaign_file(tmp_path, _with(correlation=correlation))
+    message, _ = _error(cli, path)
+    assert expected in message
+
+
+@pytest.mark.parametrize(("section", "expected"), [
+    ({"vehicle": {"mu_alpha": {"std": "0.3 m/s"}}}, "this field takes per second squared"),
+    ({"vehicle": {"mu_alpha": {"std": 0.3}}}, "0.3 has no unit"),
+    ({"wind": {"factor": {"std": "0.3 m/s"}}}, "dimensionless"),
+    ({"actuator": {"bandwidth": {"std": "10 %"}}}, "the actuator has no bandwidth"),
+    ({"vehicle": {"mu_alpha": {"distribution": "uniform", "std": "10 %"}}},
+     "a uniform dispersion takes 'half_width'"),
+    ({"vehicle": {}}, "nothing is dispersed"),
+])
+def test_spread_defects(cli: Any, tmp_path: Path, section: dict[str, Any], expected: str,
+                        ) -> None:
+    data = {"runs": 10, **section}
+    path = campaign_file(tmp_path, data)
+    message, _ = _error(cli, path)
+    assert expected in message
+
+
+def test_analyze_validates_dispersions_too(cli: Any, tmp_path: Path) -> None:
+    path = campaign_file(tmp_path, _with(vehicle={"mu_alpha": {"std": "-1 %"}}))
+    status, _, err = cli("analyze", str(path), "--out", str(tmp_path / "out"), "--no-plots")
+    assert status == 2 and "negative standard deviation" in err
+
+
+def test_a_campaign_needs_a_dispersions_section(cli: Any, tmp_path: Path) -> None:
+    from tests.analyze.helpers import vls1_data, write_variant
+
+    data = vls1_data()
+    del data["dispersions"]
+    status, _, err = cli("campaign", str(write_variant(tmp_path, data)), "--runs", "10")
+    assert status == 2 and "no 'dispersions:' section" in err
+    assert LOCATION.match(err.strip()) is not None
