@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 from pathlib import PurePath
 from typing import Any
+from urllib.parse import quote
 
 from reqtool import __version__
 from reqtool.check.rules import RULES
@@ -17,7 +18,8 @@ _RULE_INDEX = {name: index for index, name in enumerate(RULES)}
 
 
 def _uri(file: str) -> str:
-    return PurePath(file).as_posix()
+    """A relative URI reference (RFC 3986): ``my spec.yaml`` becomes ``my%20spec.yaml``."""
+    return quote(PurePath(file).as_posix(), safe="/")
 
 
 def _location(file: str, line: int | None, column: int | None) -> dict[str, Any]:

@@ -1,0 +1,224 @@
+"""CI integrations: ``--format sarif`` is valid against the official SARIF 2.1.0 schema, and
+``--format junit`` has the JUnit XML structure that CI dashboards read.
+
+The SARIF schema in ``tests/data`` is the OASIS one, unmodified (see ``tests/data/README.md``).
+It declares JSON Schema draft-04, so the validator of that draft is used, with the ``uri`` and
+``uri-reference`` formats checked against RFC 3986 (jsonschema checks them only when optional
+packages are installed).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import re
+import shutil
+import xml.etree.ElementTree as ET
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import jsonschema
+import pytest
+
+from tests.conftest import REQUIREMENTS, ROOT
+
+Cli = Callable[..., tuple[int, str, str]]
+SCHEMA_FILE = ROOT / "tests" / "data" / "sarif-schema-2.1.0.json"
+SCHEMA_SHA256 = "ddddcccbf95c7c50c037b5b07eff4140556278ca574ff374db46786b5fce7949"
+
+# RFC 3986, Appendix A: the characters a URI may hold, and the shape of a scheme.
+_URI_CHARS = re.compile(r"^(?:[A-Za-z0-9\-._~:/?#\[\]@!$&'()*+,;=]|%[0-9A-Fa-f]{2})*$")
+_SCHEME = re.compile(r"^[A-Za-z][A-Za-z0-9+.\-]*:")
+
+
+def _uri_reference(value: object) -> bool:
+    if not isinstance(value, str) or not _URI_CHARS.match(value):
+        return False
+    first = value.split("/", 1)[0]
+    return ":" not in first or bool(_SCHEME.match(value))
+
+
+def _uri(value: object) -> bool:
+    return isinstance(value, str) and _uri_reference(value) and bool(_SCHEME.match(value))
+
+
+FORMATS = jsonschema.FormatChecker()
+FORMATS.checks("uri-reference")(_uri_reference)
+FORMATS.checks("uri")(_uri)
+
+
+@pytest.fixture(scope="module")
+def sarif_validator() -> jsonschema.protocols.Validator:
+    schema = json.loads(SCHEMA_FILE.read_text(encoding="utf-8"))
+    cls = jsonschema.validators.validator_for(schema)
+    cls.check_schema(schema)
+    return cls(schema, format_checker=FORMATS)
+
+
+def sarif_errors(validator: jsonschema.protocols.Validator, data: Any) -> list[str]:
+    return [f"{'/'.join(map(str, e.absolute_path))}: {e.message}"
+            for e in validator.iter_errors(data)]
+
+
+def test_the_schema_is_the_official_one_unmodified() -> None:
+    assert hashlib.sha256(SCHEMA_FILE.read_bytes()).hexdigest() == SCHEMA_SHA256
+    schema = json.loads(SCHEMA_FILE.read_text(encoding="utf-8"))
+    assert schema["id"].startswith("https://docs.oasis-open.org/sarif/sarif/v2.1.0/")
+    assert schema["title"] == "Static Analysis Results Format (SARIF) Version 2.1.0 JSON Schema"
+
+
+def test_the_validator_rejects_what_the_schema_forbids(
+        sarif_validator: jsonschema.protocols.Validator, cli: Cli) -> None:
+    _, out, _ = cli("check", "--format", "sarif", str(REQUIREMENTS / "ariane5.yaml"))
+    good = json.loads(out)
+    assert sarif_errors(sarif_validator, good) == []
+    bad_level = json.loads(out)
+    bad_level["runs"][0]["results"][0]["level"] = "fatal"
+    unknown_key = json.loads(out)
+    unknown_key["runs"][0]["tool"]["driver"]["rulez"] = []
+    bad_uri = json.loads(out)
+    bad_uri["runs"][0]["artifacts"][0]["location"]["uri"] = "my spec.yaml"
+    for broken in (bad_level, unknown_key, bad_uri):
+        assert sarif_errors(sarif_validator, broken)
+
+
+def test_sarif_of_the_bundled_project_is_valid(sarif_validator: jsonschema.protocols.Validator,
+                                               cli: Cli) -> None:
+    status, out, _ = cli("check", "--format", "sarif", str(REQUIREMENTS))
+    assert status == 1
+    data = json.loads(out)
+    assert sarif_errors(sarif_validator, data) == []
+    assert {r["level"] for r in data["runs"][0]["results"]} == {"error", "warning", "note"}
+
+
+def unreadable_project(root: Path) -> Path:
+    """A project with a good document, a YAML syntax error, bytes that are not UTF-8 and a
+    file name that needs percent-encoding in a URI."""
+    docs = root / "requirements"
+    docs.mkdir(parents=True)
+    shutil.copy(REQUIREMENTS / "ariane5.yaml", docs / "ariane5.yaml")
+    (docs / "broken syntax.yaml").write_text("document: x\nrequirements: [\n", encoding="utf-8")
+    (docs / "latin1.yaml").write_bytes("document: Ariane 5 \xe9t\xe9\n".encode("latin-1"))
+    (docs / "duty cycle #2.yaml").write_text(
+        "document: Duty\nrequirements:\n  - {id: D-1, kind: duty_cycle, amplitude: 1 deg}\n",
+        encoding="utf-8")
+    (root / "reqtool.toml").write_text("required = []\n", encoding="utf-8")
+    return docs
+
+
+def test_sarif_with_unreadable_files_is_valid(sarif_validator: jsonschema.protocols.Validator,
+                                              cli: Cli, tmp_path: Path,
+                                              monkeypatch: pytest.MonkeyPatch) -> None:
+    unreadable_project(tmp_path)
+    monkeypatch.chdir(tmp_path)
+    status, out, _ = cli("check", "--format", "sarif", "requirements")
+    assert status == 2
+    data = json.loads(out)
+    assert sarif_errors(sarif_validator, data) == []
+    [run] = data["runs"]
+    [invocation] = run["invocations"]
+    assert invocation["executionSuccessful"] is False
+    notified = [n["locations"][0]["physicalLocation"]["artifactLocation"]["uri"]
+                for n in invocation["toolExecutionNotifications"]]
+    assert sorted(notified) == ["requirements/broken%20syntax.yaml", "requirements/latin1.yaml"]
+    uris = {r["locations"][0]["physicalLocation"]["artifactLocation"]["uri"]
+            for r in run["results"]}
+    assert "requirements/duty%20cycle%20%232.yaml" in uris
+
+
+# ----------------------------------------------------------------------------------- JUnit XML
+
+CASE_CHILDREN = {"failure", "error", "skipped", "system-out", "system-err"}
+COUNTS = ("tests", "failures", "errors")
+
+
+def junit_problems(text: str) -> list[str]:
+    """Where ``text`` departs from the JUnit XML structure that CI dashboards read (Jenkins,
+    GitLab, Azure DevOps, GitHub test reporters): testsuites > testsuite > testcase, with
+    failure/error/skipped/system-out/system-err children, the required attributes, and
+    non-negative integer counts that add up."""
+    problems: list[str] = []
+    root = ET.fromstring(text)
+    if root.tag != "testsuites":
+        return [f"root element is <{root.tag}>, not <testsuites>"]
+
+    def count(element: ET.Element, name: str, where: str) -> int:
+        value = element.get(name)
+        if value is None or not re.fullmatch(r"\d+", value):
+            problems.append(f"{where}: {name}={value!r} is not a non-negative integer")
+            return -1
+        return int(value)
+
+    totals = dict.fromkeys(COUNTS, 0)
+    for index, suite in enumerate(root):
+        where = f"testsuite[{index}]"
+        if suite.tag != "testsuite":
+            problems.append(f"{where}: <{suite.tag}> inside <testsuites>")
+            continue
+        if not suite.get("name"):
+            problems.append(f"{where}: no name")
+        cases = list(suite)
+        actual = {"tests": 0, "failures": 0, "errors": 0}
+        for case_index, case in enumerate(cases):
+            at = f"{where}/testcase[{case_index}]"
+            if case.tag != "testcase":
+                if case.tag not in ("properties", "system-out", "system-err"):
+                    problems.append(f"{at}: <{case.tag}> inside <testsuite>")
+                continue
+            actual["tests"] += 1
+            for attribute in ("name", "classname"):
+                if not case.get(attribute):
+                    problems.append(f"{at}: no {attribute}")
+            if case.get("line") is not None and not re.fullmatch(r"\d+", case.get("line", "")):
+                problems.append(f"{at}: line={case.get('line')!r}")
+            kinds = [child.tag for child in case]
+            problems += [f"{at}: <{tag}> inside <testcase>" for tag in kinds
+                         if tag not in CASE_CHILDREN]
+            for child in case:
+                if child.tag in ("failure", "error") and child.get("message") is None:
+                    problems.append(f"{at}/{child.tag}: no message")
+            actual["failures"] += "failure" in kinds
+            actual["errors"] += "error" in kinds and "failure" not in kinds
+        for name in COUNTS:
+            stated = count(suite, name, where)
+            if stated != actual[name]:
+                problems.append(f"{where}: {name}={stated} but {actual[name]} counted")
+            totals[name] += actual[name]
+    for name in COUNTS:
+        if root.get(name) is not None and count(root, name, "testsuites") != totals[name]:
+            problems.append(f"testsuites: {name}={root.get(name)} but {totals[name]} in suites")
+    return problems
+
+
+def test_junit_checker_finds_broken_counts(cli: Cli) -> None:
+    _, out, _ = cli("check", "--format", "junit", str(REQUIREMENTS / "ariane5.yaml"))
+    assert junit_problems(out) == []
+    assert junit_problems(out.replace('failures="1"', 'failures="2"', 1))
+    assert junit_problems(out.replace('tests="', 'tests="x', 1))
+    assert junit_problems(out.replace("<testsuite ", "<suite ", 1)
+                          .replace("</testsuite>", "</suite>", 1))
+
+
+def test_junit_of_the_bundled_project_is_dashboard_readable(cli: Cli) -> None:
+    _, out, _ = cli("check", "--format", "junit", str(REQUIREMENTS))
+    assert out.startswith("<?xml")
+    assert junit_problems(out) == []
+    root = ET.fromstring(out)
+    assert len(root.findall("testsuite")) == len(list(REQUIREMENTS.glob("*.yaml")))
+    assert int(root.get("tests", "0")) == len(root.findall(".//testcase"))
+    assert root.findall(".//testcase/system-out")  # warnings and infos, not failures
+
+
+def test_junit_with_unreadable_files_is_dashboard_readable(cli: Cli, tmp_path: Path,
+                                                           monkeypatch: pytest.MonkeyPatch
+                                                           ) -> None:
+    unreadable_project(tmp_path)
+    monkeypatch.chdir(tmp_path)
+    status, out, _ = cli("check", "--format", "junit", "requirements")
+    assert status == 2
+    assert junit_problems(out) == []
+    root = ET.fromstring(out)
+    assert root.get("errors") == "2"
+    failed = {c.get("name") for c in root.iter("testcase") if c.find("failure") is not None}
+    assert failed == {"A5-TVC-3", "D-1"}
