@@ -138,6 +138,11 @@ def _measured(req: AnyRequirement, link: VerificationLink, evidence: Evidence
     if link.result is not None and link.result in evidence.values:
         measured = evidence.values[link.result]
         return measured.name, measured.value, measured.how
+    offered = (["measured_bandwidth_hz"] if evidence.kind == "frequency_response"
+               else list(evidence.values))
+    if link.result is not None and link.result not in offered:
+        raise CriterionError("unknown-result", f"test evidence '{evidence.file}' gives no "
+                             f"'{link.result}'; it gives: {', '.join(offered)}")
     if evidence.kind == "frequency_response":
         if not isinstance(req, Bandwidth):
             raise CriterionError("unknown-result", f"a frequency-response test verifies "

@@ -94,6 +94,9 @@ LINKS = {
     "bad criterion": ("artifact: analyses/vls1.yaml\n        result: design_point_hz\n"
                       "        criterion: min is big", "invalid-criterion", "is not of the form"),
     "bad evidence": ("artifact: evidence/broken.csv", "invalid-artifact", "broken.csv:2:"),
+    "no such measurement": ("artifact: evidence/vls1_step_3deg.csv\n        result: "
+                            "measured_bandwidth_hz", "unknown-result",
+                            "gives no 'measured_bandwidth_hz'; it gives: measured_slew_rate"),
 }
 
 
