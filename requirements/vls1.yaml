@@ -46,6 +46,13 @@ requirements:
         artifact: analyses/vls1.yaml
         result: required_slew_rate_deg_s
         criterion: min >= result * 1.5
+      - method: analysis
+        text: >-
+          Monte Carlo campaign (the analysis file's dispersions): the upper 95 % confidence
+          bound of the 99.7th percentile of the required slew rate.
+        artifact: analyses/vls1.yaml
+        result: campaign.p99_7_ci_high.required_slew_rate_deg_s
+        criterion: min >= result
       - method: test
         artifact: evidence/vls1_step_3deg.csv
   - id: VLS-TVC-3

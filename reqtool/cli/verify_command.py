@@ -89,6 +89,8 @@ def run(args: argparse.Namespace) -> int:
     if total:
         note = " (inputs unchanged: nothing recomputed)" if not result.analyses_run else ""
         print(f"analyses: {result.analyses_run} run, {result.analyses_cached} from cache{note}")
+    if result.campaigns_run + result.campaigns_cached:
+        print(f"campaigns: {result.campaigns_run} run, {result.campaigns_cached} from cache")
     levels = Counter(f.severity.label for f in findings)
     print(f"findings: {levels['error']} errors, {levels['warning']} warnings, "
           f"{levels['info']} info")

@@ -6,8 +6,9 @@ from __future__ import annotations
 from collections import Counter
 
 from reqtool.load.quantities import format_number
+from reqtool.report.campaign_plots import campaign_svgs
 from reqtool.report.envelope_plot import envelope_svg
-from reqtool.report.report_data import ReportData, requirement_values
+from reqtool.report.report_data import ReportData, requirement_values, unit_of
 from reqtool.verify.runner import VERDICTS
 
 
@@ -26,6 +27,10 @@ def render_html(data: ReportData, title: str = "reqtool project") -> str:
         severity_counts={k: severity.get(k, 0) for k in ("error", "warning", "info")},
         envelope_svg=envelope_svg(data.result.check.documents),
         analyses=sorted(data.result.analyses.items()),
+        campaigns=sorted(data.result.campaigns.items()),
+        campaign_plots={key: campaign_svgs(record)
+                        for key, record in data.result.campaigns.items()},
+        unit=unit_of,
         fmt=lambda value: format_number(float(value), 4),
         values=lambda v: requirement_values(v.entry.requirement if v.entry else None),
     )

@@ -38,6 +38,8 @@ def report_dict(data: ReportData) -> dict[str, Any]:
         "analyses": {key: {"title": record.title, "fingerprint": record.fingerprint,
                            "cached": record.cached, "steps": record.steps}
                      for key, record in sorted(result.analyses.items())},
+        "campaigns": {key: record.to_json()
+                      for key, record in sorted(result.campaigns.items())},
         "evidence": data.evidence_rows,
         "findings": [finding_dict(f) for f in data.findings],
     }

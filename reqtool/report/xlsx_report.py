@@ -10,7 +10,7 @@ from datetime import datetime
 from typing import Any
 
 from reqtool.load.quantities import Quantity
-from reqtool.report.report_data import ReportData, requirement_values
+from reqtool.report.report_data import ReportData, requirement_values, unit_of
 
 VERDICT_FILLS = {"verified": "DAFBE1", "failed": "FFEBE9", "suspect": "FFF8C5",
                  "not verified": "EAEEF2"}
@@ -96,6 +96,9 @@ def render_xlsx(data: ReportData) -> bytes:
           fill_column=5, palette=STATUS_FILLS)
     sheet("Analysis results", ["analysis", "result", "value", "unit"],
           [[r.analysis, r.name, r.value, r.unit] for r in data.analysis_rows])
+    sheet("Campaign results", ["analysis", "runs", "seed", "result", "value", "unit"],
+          [[key, record.runs, record.seed, name, record.values[name], unit_of(name)]
+           for key, record in sorted(result.campaigns.items()) for name in record.names()])
     sheet("Evidence", ["file", "synthetic", "measured", "name", "value", "unit", "note"],
           [[e["file"], "yes" if e["synthetic"] else "no", e["quantity"], e["name"], e["value"],
             e["unit"], e["note"]] for e in data.evidence_rows])

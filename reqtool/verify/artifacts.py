@@ -13,6 +13,7 @@ from reqtool import __version__
 from reqtool.atomic_write import write_atomic
 from reqtool.load.diagnostics import SourceError
 from reqtool.verify.baseline import file_fingerprint
+from reqtool.verify.campaign_results import CampaignRecord, distributions, flatten
 from reqtool.verify.evidence import Evidence, read_evidence
 
 ANALYSIS_SUFFIXES = (".yaml", ".yml")
@@ -80,10 +81,13 @@ class ArtifactStore:
         self.cache_dir = cache_dir
         self.plots = plots
         self.analyses: dict[str, AnalysisRecord] = {}
+        self.campaigns: dict[str, CampaignRecord] = {}
         self.evidence: dict[str, Evidence] = {}
         self.failed: dict[str, SourceError] = {}
         self.ran = 0
         self.reused = 0
+        self.campaigns_ran = 0
+        self.campaigns_reused = 0
         self._resolved: dict[str, Path | ArtifactError] = {}
         self._fingerprints: dict[Path, str] = {}
         self._relative: dict[Path, str] = {}
@@ -140,12 +144,54 @@ class ArtifactStore:
                 raise
         return self.evidence[key]
 
-    def _cache_path(self, path: Path) -> Path:
+    def campaign(self, path: Path, inputs: dict[str, str]) -> CampaignRecord:
+        """The campaign of an analysis file (its ``dispersions:``), run once and cached by
+        the same fingerprint as the analysis (``inputs``: the analysis's input files)."""
+        key = self.relative(path)
+        failed = self.failed.get(f"campaign:{key}")
+        if failed is not None:
+            raise failed
+        if key in self.campaigns:
+            return self.campaigns[key]
+        cache = self._cache_path(path, "campaign", inputs)
+        try:
+            record = CampaignRecord.from_json(json.loads(cache.read_text(encoding="utf-8")))
+            self.campaigns_reused += 1
+        except (OSError, ValueError, KeyError, TypeError):
+            try:
+                record = self._run_campaign(path, key)
+            except SourceError as exc:
+                self.failed[f"campaign:{key}"] = exc
+                raise
+            write_atomic(cache, json.dumps(record.to_json(), sort_keys=True) + "\n")
+            self.campaigns_ran += 1
+        self.campaigns[key] = record
+        return record
+
+    def _run_campaign(self, path: Path, key: str) -> CampaignRecord:
+        from reqtool.analyze.campaign import CampaignError, campaign_plan, run_campaign
+
+        plan = campaign_plan(path, display=key)
+        try:
+            result = run_campaign(plan)
+        except CampaignError as exc:
+            raise SourceError(key, f"the campaign cannot run: {exc}") from None
+        if result.interrupted:
+            raise KeyboardInterrupt
+        return CampaignRecord(key, result.done, plan.seed, flatten(result.summary()),
+                              distributions(result))
+
+    def _cache_path(self, path: Path, kind: str = "analysis",
+                    inputs: dict[str, str] | None = None) -> Path:
+        """The cache file of ``path``: named by reqtool's version, the file's bytes and,
+        for a campaign, the fingerprints of every input the analysis read."""
         import hashlib
 
         digest = hashlib.sha256(f"{__version__}\0{self.relative(path)}\0".encode())
         digest.update(path.read_bytes())
-        return self.cache_dir / f"analysis-{digest.hexdigest()[:32]}.json"
+        for name, fingerprint in sorted((inputs or {}).items()):
+            digest.update(f"\0{name}\0{fingerprint}".encode())
+        return self.cache_dir / f"{kind}-{digest.hexdigest()[:32]}.json"
 
     def _cached(self, path: Path, key: str) -> AnalysisRecord | None:
         cache = self._cache_path(path)

@@ -23,6 +23,7 @@ from reqtool.verify.artifacts import (
     ArtifactError,
     ArtifactStore,
 )
+from reqtool.verify.campaign_results import PREFIX as CAMPAIGN_PREFIX
 from reqtool.verify.criteria import Criterion, CriterionError, evaluate
 from reqtool.verify.evidence import Evidence
 
@@ -101,6 +102,18 @@ def _evaluate(req: AnyRequirement, link: VerificationLink, store: ArtifactStore,
             names = ", ".join(record.numeric_names())
             raise CriterionError("unknown-result", f"link to analysis '{link.artifact}' names no "
                                  f"result; give 'result:', one of: {names}")
+        if link.result.startswith(CAMPAIGN_PREFIX):
+            campaign = store.campaign(path, record.inputs)
+            value = campaign.value(link.result)
+            if value is None:
+                shown = [n for n in campaign.names() if n.endswith(link.result.split(".")[-1])]
+                raise CriterionError(
+                    "unknown-result", f"the campaign of '{link.artifact}' gives no "
+                    f"'{link.result}' ({campaign.runs} runs; a confidence bound may need more "
+                    f"runs); it gives e.g.: {', '.join((shown or campaign.names())[:6])}")
+            _compare(req, link, outcome, link.result, value,
+                     f"campaign of {link.artifact}, {campaign.runs} runs, seed {campaign.seed}")
+            return
         value = record.value(link.result)
         if value is None:
             raise CriterionError("unknown-result", f"analysis '{link.artifact}' has no numeric "

@@ -25,6 +25,7 @@ from reqtool.verify.baseline import (
     Baseline,
     requirement_fingerprint,
 )
+from reqtool.verify.campaign_results import CampaignRecord
 from reqtool.verify.evidence import Evidence
 from reqtool.verify.links import HUMAN_METHODS, LinkOutcome, evaluate_link
 
@@ -63,6 +64,9 @@ class VerificationResult:
     baseline: Baseline
     analyses_run: int = 0
     analyses_cached: int = 0
+    campaigns: dict[str, CampaignRecord] = field(default_factory=dict)
+    campaigns_run: int = 0
+    campaigns_cached: int = 0
 
     def counts(self) -> Counter[str]:
         counts: Counter[str] = Counter({name: 0 for name in VERDICTS})
@@ -156,7 +160,8 @@ def verify_project(paths: Sequence[str | Path] | None = None, *,
                                      findings, problems))
     _link_children(verdicts)
     result = VerificationResult(check, verdicts, store.analyses, store.evidence, findings,
-                                baseline, store.ran, store.reused)
+                                baseline, store.ran, store.reused, store.campaigns,
+                                store.campaigns_ran, store.campaigns_reused)
     if accept:
         accept_verdicts(result, accept_ids)
     return result

@@ -50,7 +50,8 @@ def test_html_is_deterministic_self_contained_and_escaped(
         "http://purl.org", "").replace("http://creativecommons.org", "").replace(
         "http://evil.invalid", "")  # nothing fetched from a network: no external resources
     assert 'src="http' not in text and "<link" not in text
-    assert text.count("<svg") >= 5  # envelope + the analysis plots, inline
+    assert text.count("<svg") >= 10  # envelope, analysis plots, campaign distributions
+    assert "cumulative distribution" in text and "Monte Carlo campaigns" in text
     assert "VLS-TVC-3" in text and "measured_bandwidth_hz" in text
 
 
@@ -60,7 +61,8 @@ def test_workbook_reads_back(hostile: Path, tmp_path: Path) -> None:
     write_reports(verify_project([hostile / "requirements"], plots=False), tmp_path, ("xlsx",))
     book = load_workbook(tmp_path / "traceability.xlsx")
     assert book.sheetnames == ["Requirements", "Documents", "Findings", "Traceability",
-                               "Coverage", "Links", "Analysis results", "Evidence"]
+                               "Coverage", "Links", "Analysis results", "Campaign results",
+                               "Evidence"]
     requirements = book["Requirements"]
     assert requirements.freeze_panes == "A2"
     assert requirements.auto_filter.ref.startswith("A1:")
@@ -78,6 +80,9 @@ def test_workbook_reads_back(hostile: Path, tmp_path: Path) -> None:
     results = {r[1]: r for r in book["Analysis results"].iter_rows(min_row=2, values_only=True)}
     assert results["required_slew_rate_deg_s"][3] == "deg/s"
     assert 2.2 < results["required_slew_rate_deg_s"][2] < 2.8
+    campaign = {r[3]: r for r in book["Campaign results"].iter_rows(min_row=2, values_only=True)}
+    p997 = campaign["campaign.p99_7_ci_high.required_slew_rate_deg_s"]
+    assert p997[1] == 2000 and p997[5] == "deg/s" and 2.3 < p997[4] < 3.0
     evidence = list(book["Evidence"].iter_rows(min_row=2, values_only=True))
     assert any(r[3] == "measured_slew_rate_deg_s" and r[1] == "yes" for r in evidence)
 

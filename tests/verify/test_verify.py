@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import shutil
 from collections.abc import Callable
 from pathlib import Path
 
@@ -22,9 +23,12 @@ def test_bundled_vls1_project_verifies(project: Path) -> None:
     result = verify_project([project / "requirements"], plots=False)
     by_id = {v.id: v for v in result.verdicts}
     assert by_id["VLS-TVC-2"].verdict == "verified"
-    analysis, test = by_id["VLS-TVC-2"].links
+    analysis, campaign, test = by_id["VLS-TVC-2"].links
     assert analysis.status == "pass" and analysis.result == "required_slew_rate_deg_s"
     assert "× 1.5 =" in analysis.detail
+    assert campaign.status == "pass"
+    assert campaign.result == "campaign.p99_7_ci_high.required_slew_rate_deg_s"
+    assert "2000 runs, seed 1" in campaign.detail
     assert test.status == "pass" and test.result == "measured_slew_rate_deg_s"
     assert test.criterion == "min <= result"  # a test shows what the actuator has
     assert by_id["VLS-TVC-3"].links[1].result == "measured_bandwidth_hz"
@@ -48,14 +52,22 @@ def test_failed_verdict_carries_the_numbers(project: Path) -> None:
 def test_second_run_recomputes_nothing_and_says_so(project: Path, cli: Cli,
                                                    monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.chdir(project)
+    shutil.rmtree(project / "out")
     status, first, _ = cli("verify", "--no-plots")
     assert status == 0 and "analyses: 1 run, 0 from cache" in first
+    assert "campaigns: 1 run, 0 from cache" in first
     status, second, _ = cli("verify", "--no-plots")
     assert "analyses: 0 run, 1 from cache (inputs unchanged: nothing recomputed)" in second
+    assert "campaigns: 0 run, 1 from cache" in second
+    evidence = project / "evidence" / "vls1_step_3deg.csv"
+    evidence.write_text(evidence.read_text() + "3.001,3,2.985\n")
+    _, third, _ = cli("verify", "--no-plots")
+    assert "analyses: 0 run, 1 from cache" in third  # evidence is not an analysis input
     analysis = project / "analyses" / "vls1.yaml"
     analysis.write_text(analysis.read_text() + "\n# edited\n")
-    _, third, _ = cli("verify", "--no-plots")
-    assert "analyses: 1 run, 0 from cache" in third
+    _, fourth, _ = cli("verify", "--no-plots")
+    assert "analyses: 1 run, 0 from cache" in fourth
+    assert "campaigns: 1 run, 0 from cache" in fourth
 
 
 def test_suspect_until_accepted_again(project: Path) -> None:
@@ -89,6 +101,9 @@ LINKS = {
     "absolute": ("artifact: /etc/passwd", "link-outside-project", "leaves the project"),
     "no such result": ("artifact: analyses/vls1.yaml\n        result: bogus_deg_s",
                        "unknown-result", "has no numeric result 'bogus_deg_s'; use one of:"),
+    "no such statistic": ("artifact: analyses/vls1.yaml\n        result: "
+                          "campaign.p42.required_slew_rate_deg_s", "unknown-result",
+                          "the campaign of 'analyses/vls1.yaml' gives no"),
     "unit mismatch": ("artifact: analyses/vls1.yaml\n        result: design_point_hz",
                       "criterion-unit-mismatch", "compares min (deg/s) with Hz"),
     "bad criterion": ("artifact: analyses/vls1.yaml\n        result: design_point_hz\n"

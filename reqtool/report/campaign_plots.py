@@ -1,0 +1,50 @@
+"""Histograms and cumulative distributions of a campaign's metrics, as deterministic SVG."""
+
+from __future__ import annotations
+
+import io
+
+from reqtool.verify.campaign_results import CampaignRecord
+from reqtool.verify.criteria import result_kind
+
+
+def campaign_svgs(record: CampaignRecord) -> dict[str, str]:
+    """SVG text by metric name: the histogram (left) and the cumulative distribution."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib import rcParams
+    from matplotlib.figure import Figure
+
+    rcParams["svg.hashsalt"] = "reqtool-campaign"
+    rcParams["svg.fonttype"] = "none"
+    plots: dict[str, str] = {}
+    for dist in record.distributions:
+        kind = result_kind(dist.metric)
+        unit = f" ({kind.canonical.replace('**2', '²')})" if kind else ""
+        figure = Figure(figsize=(9, 3.4))
+        histogram, cumulative = figure.subplots(1, 2)
+        widths = [b - a for a, b in zip(dist.edges, dist.edges[1:], strict=False)]
+        histogram.bar(dist.edges[:-1], dist.counts, width=widths, align="edge",
+                      color="#4c78a8", edgecolor="white", linewidth=0.3)
+        histogram.set(xlabel=dist.metric + unit, ylabel="runs",
+                      title=f"histogram, {record.runs} runs")
+        values = [v for v, _ in dist.cdf]
+        fractions = [100 * f for _, f in dist.cdf]
+        cumulative.step(values, fractions, where="post", color="#4c78a8")
+        for level, name in ((50, "p50"), (99.7, "p99_7")):
+            value = record.value(f"campaign.{name}.{dist.metric}")
+            if value is not None:
+                cumulative.axvline(value, color="k", linestyle=":", linewidth=0.8)
+                cumulative.annotate(f"p{level:g}", (value, level), fontsize=7,
+                                    xytext=(3, -10), textcoords="offset points")
+        cumulative.set(xlabel=dist.metric + unit, ylabel="runs at or below (%)", ylim=(0, 100),
+                       title="cumulative distribution")
+        for axes in (histogram, cumulative):
+            axes.grid(alpha=0.3)
+        figure.suptitle(dist.description, fontsize=9)
+        figure.tight_layout()
+        buffer = io.StringIO()
+        figure.savefig(buffer, format="svg", metadata={"Date": None})
+        plots[dist.metric] = buffer.getvalue()
+    return plots

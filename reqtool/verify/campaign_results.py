@@ -1,0 +1,116 @@
+"""Campaign statistics as verification results: ``campaign.<statistic>.<metric>`` names.
+
+An analysis link whose ``result`` starts with ``campaign.`` is verified against the
+Monte Carlo campaign of that analysis file (its ``dispersions:`` section, with the file's
+runs and seed). Names, with the unit taken from the metric's suffix as for any result:
+
+* ``campaign.p99_7.required_slew_rate_deg_s`` — a percentile (p0_3, p1, p10, p50, p90, p99,
+  p99_7); ``campaign.p99_7_ci_high.…`` / ``…_ci_low.…`` — its 95 % confidence bounds, the
+  conservative choice for a requirement;
+* ``campaign.mean.…``, ``campaign.min.…``, ``campaign.max.…``;
+* ``campaign.p_lost_control``, ``campaign.p_saturated`` and their ``_ci_high`` / ``_ci_low``
+  (probabilities, plain numbers from 0 to 1).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+PREFIX = "campaign."
+
+
+@dataclass(slots=True)
+class Distribution:
+    """A compact picture of one metric's distribution, for the report's plots."""
+
+    metric: str
+    description: str
+    edges: list[float]
+    counts: list[int]
+    cdf: list[tuple[float, float]]  # (value, fraction of runs at or below it)
+
+
+@dataclass(slots=True)
+class CampaignRecord:
+    """The results of one campaign, fresh or from the cache."""
+
+    file: str
+    runs: int
+    seed: int
+    values: dict[str, float | None]
+    distributions: list[Distribution] = field(default_factory=list)
+    cached: bool = False
+
+    def value(self, name: str) -> float | None:
+        return self.values.get(name)
+
+    def names(self) -> list[str]:
+        return sorted(k for k, v in self.values.items() if v is not None)
+
+    def to_json(self) -> dict[str, Any]:
+        return {"file": self.file, "runs": self.runs, "seed": self.seed, "values": self.values,
+                "distributions": [
+                    {"metric": d.metric, "description": d.description, "edges": d.edges,
+                     "counts": d.counts, "cdf": d.cdf} for d in self.distributions]}
+
+    @classmethod
+    def from_json(cls, data: dict[str, Any]) -> CampaignRecord:
+        return cls(str(data["file"]), int(data["runs"]), int(data["seed"]),
+                   dict(data["values"]),
+                   [Distribution(d["metric"], d["description"], list(d["edges"]),
+                                 list(d["counts"]), [tuple(p) for p in d["cdf"]])
+                    for d in data["distributions"]], cached=True)
+
+
+def _finite(value: Any) -> float | None:
+    if isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value):
+        return float(value)
+    return None
+
+
+def flatten(summary: dict[str, Any]) -> dict[str, float | None]:
+    """The campaign summary as named results."""
+    values: dict[str, float | None] = {}
+    for metric, data in summary["metrics"].items():
+        for level, numbers in data["percentiles"].items():
+            values[f"{PREFIX}{level}.{metric}"] = _finite(numbers["value"])
+            values[f"{PREFIX}{level}_ci_low.{metric}"] = _finite(numbers["ci_low"])
+            values[f"{PREFIX}{level}_ci_high.{metric}"] = _finite(numbers["ci_high"])
+        for statistic in ("mean", "min", "max"):
+            values[f"{PREFIX}{statistic}.{metric}"] = _finite(data[statistic])
+    for name, data in summary["probabilities"].items():
+        values[f"{PREFIX}p_{name}"] = _finite(data["probability"])
+        values[f"{PREFIX}p_{name}_ci_low"] = _finite(data["ci_low"])
+        values[f"{PREFIX}p_{name}_ci_high"] = _finite(data["ci_high"])
+    return values
+
+
+def distributions(result: Any, bins: int = 40, points: int = 200) -> list[Distribution]:
+    """Histograms and cumulative distributions of every metric, from the campaign's
+    fine log-histogram sketches (no run is kept)."""
+    import numpy as np
+
+    from reqtool.analyze.campaign_stats import BINS_PER_DECADE, LOW, METRICS
+
+    out = []
+    for metric, sketch in result.stats.sketches.items():
+        if sketch.count == 0 or not math.isfinite(sketch.maximum):
+            continue
+        index = np.arange(sketch.counts.size)
+        centres = np.where(index == 0, sketch.minimum,
+                           LOW * 10 ** ((index - 0.5) / BINS_PER_DECADE))
+        centres = np.clip(centres, sketch.minimum, sketch.maximum)
+        low, high = sketch.minimum, sketch.maximum
+        if high <= low:
+            high = low + max(abs(low) * 1e-6, 1e-12)
+        counts, edges = np.histogram(centres, bins=bins, range=(low, high),
+                                     weights=sketch.counts)
+        filled = np.nonzero(sketch.counts)[0]
+        cumulative = np.cumsum(sketch.counts[filled]) / sketch.count
+        pick = np.unique(np.linspace(0, filled.size - 1, min(points, filled.size)).astype(int))
+        cdf = [(float(centres[filled[i]]), float(cumulative[i])) for i in pick]
+        out.append(Distribution(metric, METRICS[metric][1], [float(e) for e in edges],
+                                np.rint(counts).astype(np.int64).tolist(), cdf))
+    return out
