@@ -3,8 +3,9 @@
 Flies the VLS-1 analysis (with a representative dispersions block: μ_α ±10 %, Z_α ±20 %
 uniform, μ_β ±5 %, K_p ±3 %, wind factor σ 0.3) twice: as the file flies (10-55 s, 10 ms)
 and a 100 s variant (10-110 s; the tables' end rows held). A campaign run = two linear
-flights (wind 0 and 1; superposition gives f*, ω_SR, and the run's own wind) plus a third,
-saturated one only when the run saturates or loses control. python-control's
+flights (wind 0 and 1, integrated together in one pass; superposition gives f*, ω_SR, and
+the run's own wind) plus a third, saturated one only when the run saturates or loses
+control. python-control's
 ``input_output_response`` flies the same nonlinear loop (``bench_analyze``'s model) on a
 sample of runs; its time per campaign run counts the same two flights. Targets: 10,000 runs
 in < 10 s, ≥ 200× python-control. Usage: ``python benchmarks/bench_campaign.py [--runs N]``.

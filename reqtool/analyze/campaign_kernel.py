@@ -1,8 +1,13 @@
 """The campaign's batched kernel: every sample of a chunk, its own grid, all cores.
 
-Per sample (numba ``prange``): copy the shared pre-interpolated grid and scale (or offset)
-only the dispersed columns, then fly ``pitch_loop.simulate`` twice without saturation, loss
-of control or rate limit, at wind factor 0 and 1, recording β(t) and the attitude error.
+Per sample (numba ``prange``): fly the loop without saturation, loss of control or rate
+limit at wind factor 0 and 1 in one pass (``pitch_loop.simulate_dual``: the two flights
+share every grid read, and the sample's scale/offset of the dispersed columns is applied
+to each row as it is read, so the shared grid is never copied), recording β(t) and the
+attitude error of both. The values are those of two ``pitch_loop.simulate`` flights on the
+copied, scaled grid, to the last bit. Work arrays are allocated once per thread and chunk,
+outside the parallel loop.
+
 Unsaturated, the loop is linear in the wind factor (Eqs. 14-15, PI + rate law, linear
 actuator, delay; RK4 of an affine system is affine), so for any factor f
 
@@ -18,7 +23,8 @@ exactly, up to rounding. That gives, from the two flights and without any search
 * at the sample's own wind factor f_s: max |β| without saturation (the demand), and, when
   that demand stays below β_max and the error below the limit, the flown max |dβ/dt|, max
   attitude error and "control holds". Otherwise (saturation, loss of control, or a linear
-  flight that blew up) a third, saturated flight at f_s gives them exactly.
+  flight that blew up) a third, saturated flight at f_s gives them exactly (on a scaled
+  copy of the grid in the thread's work array: the only copy, and only then).
 """
 
 from __future__ import annotations
@@ -27,7 +33,8 @@ import math
 
 import numpy as np
 import numpy.typing as npt
-from numba import njit, prange
+from numba import get_num_threads, njit, prange
+from numba.np.ufunc.parallel import get_thread_id  # numba.get_thread_id, not in numba.__all__
 
 from reqtool.physics import pitch_loop as pl
 
@@ -43,28 +50,32 @@ _INF = math.inf
 
 
 @njit(cache=True)
-def _sample(grid: FloatArray, columns: IntArray, scale: FloatArray, offset: FloatArray,
+def _scaled_grid(grid: FloatArray, scale: FloatArray, offset: FloatArray,
+                 g: FloatArray) -> None:
+    """``g`` = the sample's grid: every column c is grid[:, c]·scale[c] + offset[c]."""
+    for r in range(grid.shape[0]):
+        for c in range(grid.shape[1]):
+            g[r, c] = grid[r, c] * scale[c] + offset[c]
+
+
+@njit(cache=True)
+def _sample(grid: FloatArray, columns: IntArray, scales: FloatArray, offsets: FloatArray,
             dt: float, n_steps: int, x0: FloatArray, wind_factor: float, beta_max: float,
             actuator: int, omega: float, zeta: float, delay_steps: int, error_limit: float,
-            result: FloatArray) -> None:
-    g = grid.copy()
-    for j in range(columns.size):
-        c = columns[j]
-        s = scale[j]
-        o = offset[j]
-        for r in range(g.shape[0]):
-            g[r, c] = g[r, c] * s + o
-    out0 = np.empty((n_steps + 1, pl.N_OUTPUTS))
-    out1 = np.empty((n_steps + 1, pl.N_OUTPUTS))
-    st0, last0, _, _, _, _ = pl.simulate(g, dt, n_steps, x0, 0.0, _INF, actuator, omega,
-                                         zeta, delay_steps, _INF, _INF, out0, True)
-    st1, last1, _, _, _, _ = pl.simulate(g, dt, n_steps, x0, 1.0, _INF, actuator, omega,
-                                         zeta, delay_steps, _INF, _INF, out1, True)
-    last = min(last0, last1)
+            result: FloatArray, scale: FloatArray, offset: FloatArray, history: FloatArray,
+            trace: FloatArray, g: FloatArray) -> None:
+    """One sample. ``scale`` … ``g`` are the calling thread's scratch, overwritten."""
+    scale[:] = 1.0
+    offset[:] = 0.0
+    for j in range(columns.size):  # the columns are distinct (one per dispersed input)
+        scale[columns[j]] = scales[j]
+        offset[columns[j]] = offsets[j]
+    st0, st1, last = pl.simulate_dual(grid, scale, offset, dt, n_steps, x0, actuator, omega,
+                                      zeta, delay_steps, history, trace)
     critical = _INF
     for k in range(last + 1):
-        b0 = out0[k, pl.OUT_BETA]
-        bw = out1[k, pl.OUT_BETA] - b0
+        b0 = trace[k, pl.DUAL_BETA_0]
+        bw = trace[k, pl.DUAL_BETA_1] - b0
         if abs(b0) >= beta_max:
             critical = 0.0
             break
@@ -82,18 +93,18 @@ def _sample(grid: FloatArray, columns: IntArray, scale: FloatArray, offset: Floa
     rate_fs = 0.0
     rate_critical = 0.0 if math.isfinite(critical) else math.nan
     for k in range(last + 1):
-        b0 = out0[k, pl.OUT_BETA]
-        bw = out1[k, pl.OUT_BETA] - b0
+        b0 = trace[k, pl.DUAL_BETA_0]
+        bw = trace[k, pl.DUAL_BETA_1] - b0
         beta = b0 + fs * bw
         if abs(beta) > max_beta:
             max_beta = abs(beta)
-        e0 = out0[k, pl.OUT_ERROR]
-        error = e0 + fs * (out1[k, pl.OUT_ERROR] - e0)
+        e0 = trace[k, pl.DUAL_ERROR_0]
+        error = e0 + fs * (trace[k, pl.DUAL_ERROR_1] - e0)
         if abs(error) > max_error:
             max_error = abs(error)
         if k > 0:
-            p0 = out0[k - 1, pl.OUT_BETA]
-            pw = out1[k - 1, pl.OUT_BETA] - p0
+            p0 = trace[k - 1, pl.DUAL_BETA_0]
+            pw = trace[k - 1, pl.DUAL_BETA_1] - p0
             rate = abs(beta - (p0 + fs * pw)) / dt
             if rate > rate_fs:
                 rate_fs = rate
@@ -112,9 +123,9 @@ def _sample(grid: FloatArray, columns: IntArray, scale: FloatArray, offset: Floa
         result[R_FLOWN_RATE] = rate_fs
         result[R_FLOWN_ERROR] = max_error
         return
-    scratch = np.empty((1, pl.N_OUTPUTS))
+    _scaled_grid(grid, scale, offset, g)
     status, _, mb, me, mr, _ = pl.simulate(g, dt, n_steps, x0, fs, beta_max, actuator, omega,
-                                           zeta, delay_steps, _INF, error_limit, scratch,
+                                           zeta, delay_steps, _INF, error_limit, trace,
                                            False)
     result[R_STATUS] = status
     result[R_FLOWN_MAX_BETA] = mb
@@ -123,14 +134,38 @@ def _sample(grid: FloatArray, columns: IntArray, scale: FloatArray, offset: Floa
 
 
 @njit(cache=True, parallel=True)
+def _campaign_batch(grid: FloatArray, columns: IntArray, scales: FloatArray,
+                    offsets: FloatArray, dt: float, n_steps: int, x0: FloatArray,
+                    wind_factors: FloatArray, beta_maxes: FloatArray, actuator: int,
+                    omegas: FloatArray, zetas: FloatArray, delays: IntArray,
+                    error_limit: float, results: FloatArray, threads: int) -> None:
+    n = wind_factors.size
+    max_delay = 0
+    for i in range(n):
+        max_delay = max(max_delay, delays[i])
+    # One set of work arrays per thread (numba.get_thread_id() < threads), none in the loop.
+    scale = np.empty((threads, pl.N_COLUMNS))
+    offset = np.empty((threads, pl.N_COLUMNS))
+    history = np.zeros((threads, 2, max_delay + 1))
+    trace = np.empty((threads, n_steps + 1, pl.N_DUAL))
+    g = np.empty((threads, grid.shape[0], grid.shape[1]))  # pages touched only if needed
+    for i in prange(n):
+        t = get_thread_id()  # type: ignore[no-untyped-call]
+        _sample(grid, columns, scales[i], offsets[i], dt, n_steps, x0, wind_factors[i],
+                beta_maxes[i], actuator, omegas[i], zetas[i], delays[i], error_limit,
+                results[i], scale[t], offset[t], history[t], trace[t], g[t])
+
+
 def campaign_batch(grid: FloatArray, columns: IntArray, scales: FloatArray,
                    offsets: FloatArray, dt: float, n_steps: int, x0: FloatArray,
                    wind_factors: FloatArray, beta_maxes: FloatArray, actuator: int,
                    omegas: FloatArray, zetas: FloatArray, delays: IntArray,
                    error_limit: float, results: FloatArray) -> None:
     """Evaluate every sample: ``scales``/``offsets`` are (n, len(columns)) for the grid
-    columns listed in ``columns``; scalars per sample; ``results`` (n, N_RESULTS), SI/rad."""
-    for i in prange(wind_factors.size):
-        _sample(grid, columns, scales[i], offsets[i], dt, n_steps, x0, wind_factors[i],
-                beta_maxes[i], actuator, omegas[i], zetas[i], delays[i], error_limit,
-                results[i])
+    columns listed in ``columns``; scalars per sample; ``results`` (n, N_RESULTS), SI/rad.
+
+    Runs on numba's current thread count (``get_num_threads()`` is read here, not in the
+    compiled loop, which would keep numba from caching it on disk)."""
+    _campaign_batch(grid, columns, scales, offsets, dt, n_steps, x0, wind_factors,
+                    beta_maxes, actuator, omegas, zetas, delays, error_limit, results,
+                    get_num_threads())
