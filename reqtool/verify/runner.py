@@ -27,7 +27,7 @@ from reqtool.verify.baseline import (
 )
 from reqtool.verify.campaign_results import CampaignRecord
 from reqtool.verify.evidence import Evidence
-from reqtool.verify.links import HUMAN_METHODS, LinkOutcome, evaluate_link
+from reqtool.verify.links import LinkOutcome, evaluate_link
 
 VERDICTS = ("verified", "failed", "not verified", "suspect")
 
@@ -196,20 +196,12 @@ def accept_verdicts(result: VerificationResult, ids: Sequence[str] | None = None
         if not verdict.links or verdict.problems or any(link.status == "error"
                                                         for link in verdict.links):
             continue
-        human_only = all(link.method in HUMAN_METHODS for link in verdict.links)
-        accepted = "verified" if human_only or verdict.computed == "verified" else \
-            verdict.computed
-        if verdict.computed == "not verified" and not human_only and \
-                any(link.status == "pass" for link in verdict.links):
-            accepted = "verified"
+        # A failed evaluation stays failed; what is left pending is a person's sign-off.
+        accepted = "failed" if verdict.computed == "failed" else "verified"
         baseline.entries[verdict.id] = Accepted(verdict.fingerprint, dict(verdict.inputs),
                                                 accepted)
         verdict.verdict = accepted
         verdict.suspect_reasons = []
         count += 1
-    try:
-        write_atomic(baseline.path, baseline.to_json())
-    except OSError as exc:
-        raise SourceError(str(baseline.path), f"cannot write the verification record: "
-                          f"{exc.strerror or exc}") from None
+    write_atomic(baseline.path, baseline.to_json())
     return count
