@@ -133,11 +133,12 @@ class _DocumentCheck:
             return
         tolerance = self.config.slew_rate_tolerance
         severity = Severity.WARNING if ratio - 1.0 <= tolerance else Severity.ERROR
-        excess = 100.0 * (ratio - 1.0)
+        excess = (f"{format_number(ratio, 2)}× " if ratio >= 2.0 else
+                  f"{format_number(100.0 * (ratio - 1.0), 2)} % above ")
         self.emit(
             rule, entry,
-            f"{what} needs a slew rate of {_rate(need)} (Eq. 2), {format_number(excess, 2)} % "
-            f"above the {_rate(s.slew_rate_deg_s, 4)} of {s.slew_rate_requirement}.",
+            f"{what} needs a slew rate of {_rate(need)} (Eq. 2), {excess}"
+            f"the {_rate(s.slew_rate_deg_s, 4)} of {s.slew_rate_requirement}.",
             (fix, f"Within the {format_number(100 * tolerance, 2)} % tolerance this is a "
                   "warning, beyond it an error (`slew_rate_tolerance`)."),
             {**data, "required_slew_rate_deg_s": need, "slew_rate_deg_s": s.slew_rate_deg_s,

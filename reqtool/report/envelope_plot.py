@@ -38,13 +38,15 @@ def envelope_figure(documents: Sequence[DocumentSummary], title: str | None = No
     axes = figure.subplots()
     plotted = [d for d in documents if d.vector_angle_deg and d.slew_rate_deg_s]
     colours = [f"C{i % 10}" for i in range(len(plotted))]
+    styles = ["-", "--", "-.", ":"]
     frequencies = np.logspace(-2, 2, 400)
-    for doc, colour in zip(plotted, colours, strict=True):
+    for number, (doc, colour) in enumerate(zip(plotted, colours, strict=True)):
         beta, rate = doc.vector_angle_deg, doc.slew_rate_deg_s
         assert beta is not None and rate is not None
         curve = np.minimum(beta, rate / (2 * np.pi * frequencies))
         label = doc.document or doc.file
-        axes.plot(frequencies, curve, color=colour, label=label, linewidth=1.6)
+        axes.plot(frequencies, curve, color=colour, label=label, linewidth=1.6,
+                  linestyle=styles[number % len(styles)])  # equal ω_SR share the slope
         dp = eq.design_point(rate, beta)
         axes.plot([dp], [beta], marker="*", markersize=11, color=colour, linestyle="none")
         for point in doc.bandwidths:
