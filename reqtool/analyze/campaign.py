@@ -14,6 +14,12 @@ kernel evaluates the chunk on all cores (``campaign_kernel.py``) and the chunk r
 seed gives the same statistics whatever the chunk size, the worker count, the retries or
 the order chunks finish in; locally the chunks run one after the other (each one parallel
 inside), on Dask (``campaign_dask.py``) as one task each.
+
+Alternative wind profiles (``dispersions.wind.profiles``) are interpolated once, when the
+campaign is planned, at the trajectory's altitude on the grid's half steps: ``winds``, one
+row per candidate profile (row 0 the file's own unless ``include_nominal: false``). Each
+run's drawn index picks the row the kernel reads as the grid's wind column. Without
+profiles ``winds`` is the grid's own wind column, and the results are those of before.
 """
 
 from __future__ import annotations
@@ -35,19 +41,26 @@ from reqtool.analyze import campaign_kernel as ck
 from reqtool.analyze.campaign_stats import CampaignStats
 from reqtool.analyze.dispersions import (
     Parameter,
+    ProfileCandidate,
     apply_scalar,
     dispersion_plan,
+    profile_candidates,
     sample_deltas,
+    sample_profiles,
     sampled_values,
 )
 from reqtool.analyze.flight import FlightModel
 from reqtool.analyze.six_steps import run_six_steps
 from reqtool.analyze.spec import AnalysisSpec
+from reqtool.analyze.wind import Locate, WindProfile, build_wind
+from reqtool.load.diagnostics import Position
 from reqtool.load.yaml_reader import LoadedYaml
 from reqtool.physics import pitch_loop as pl
 
 FloatArray = npt.NDArray[np.float64]
+IntArray = npt.NDArray[np.int64]
 DEG = math.pi / 180.0
+PROFILE_INPUT = "wind.profile"  # the drawn profile's index among a run's sampled inputs
 DEFAULT_CHUNK = 1000
 
 Progress = Callable[[int, int], None]
@@ -70,6 +83,16 @@ class CampaignPlan:
     factor: FloatArray  # correlation root L
     model: FlightModel
     wind_factor: float
+    winds: FloatArray  # (K, grid rows): each candidate wind profile on the grid, factor 1
+    profiles: tuple[WindProfile, ...] = ()  # the K candidates; () without wind.profiles
+    profile_names: tuple[str, ...] = ()  # e.g. "dispersions.wind.profiles[0] (synthetic..."
+    profile_probabilities: FloatArray = dataclasses.field(
+        default_factory=lambda: np.ones(1))
+
+    @property
+    def has_profiles(self) -> bool:
+        """Whether runs draw their wind profile (``dispersions.wind.profiles``)."""
+        return bool(self.profiles)
 
     @property
     def token(self) -> str:
@@ -81,12 +104,65 @@ def campaign_plan(path: Path | str, seed: int | None = None, display: str | None
                   ) -> CampaignPlan:
     """Validate an analysis file with a ``dispersions:`` section and plan its campaign."""
     analysis = load_analysis(path, display)
-    parameters, factor = dispersion_plan(analysis.spec, analysis.source)
-    dispersions = analysis.spec.dispersions
+    spec, loaded, model = analysis.spec, analysis.source, analysis.model
+    parameters, factor = dispersion_plan(spec, loaded)
+    dispersions = spec.dispersions
     assert dispersions is not None
-    return CampaignPlan(analysis.source.file, analysis.spec.analysis, analysis.fingerprint,
+    winds = np.ascontiguousarray(model.grid[:, pl.WIND]).reshape(1, -1)
+    profiles: list[WindProfile] = []
+    names: list[str] = []
+    fingerprint = analysis.fingerprint
+    candidates = profile_candidates(spec, loaded)
+    if candidates:
+        winds, profiles, csv_bytes = _candidate_winds(spec, loaded, model, candidates,
+                                                      Path(path).parent)
+        names = [candidate.describe() for candidate in candidates]
+        if csv_bytes:  # the profiles' CSV files are inputs of the campaign too
+            digest = hashlib.sha256(fingerprint.encode())
+            for raw in csv_bytes:
+                digest.update(b"\0" + raw)
+            fingerprint = digest.hexdigest()
+    return CampaignPlan(loaded.file, spec.analysis, fingerprint,
                         dispersions.seed if seed is None else seed, dispersions.runs,
-                        tuple(parameters), factor, analysis.model, analysis.spec.wind.factor)
+                        tuple(parameters), factor, model, spec.wind.factor, winds,
+                        tuple(profiles), tuple(names),
+                        np.array([c.probability for c in candidates] or [1.0]))
+
+
+def _locator(loaded: LoadedYaml, path: tuple[str | int, ...]) -> Locate:
+    def locate(field: str) -> Position | None:
+        return loaded.position((*path, field))
+
+    return locate
+
+
+def _candidate_winds(spec: AnalysisSpec, loaded: LoadedYaml, model: FlightModel,
+                     candidates: list[ProfileCandidate], base_dir: Path,
+                     ) -> tuple[FloatArray, list[WindProfile], list[bytes]]:
+    """Each candidate profile (with the file's gust) at the trajectory's altitude on the
+    grid's half steps, (K, grid rows); the file's own is the grid's wind column itself.
+    Reads (and checks) the CSV files; returns their bytes for the fingerprint."""
+    sim = spec.simulation
+    half = np.asarray(sim.start.value + 0.5 * model.dt * np.arange(2 * model.n_steps + 1),
+                      dtype=np.float64)  # the grid's half steps, as build_flight makes them
+    points = spec.trajectory.altitude
+    altitude = np.asarray(np.interp(half, np.array([p.t.value for p in points]),
+                                    np.array([p.h.value for p in points])), dtype=np.float64)
+    rows: list[FloatArray] = []
+    profiles: list[WindProfile] = []
+    csv_bytes: list[bytes] = []
+    for candidate in candidates:
+        if candidate.path == ("wind", "profile"):
+            profile, row = model.wind, model.grid[:, pl.WIND]
+        else:
+            profile, raw = build_wind(candidate.spec, spec.wind.gust, base_dir, loaded.file,
+                                      candidate.name, _locator(loaded, (*candidate.path, "csv")))
+            row = profile.speed(altitude, half)
+            if raw is not None:
+                csv_bytes.append(raw)
+        profiles.append(profile)
+        rows.append(row)
+    return np.ascontiguousarray(np.vstack(rows), dtype=np.float64), profiles, csv_bytes
 
 
 @dataclass(slots=True)
@@ -101,6 +177,7 @@ class SampleInputs:
     omegas: FloatArray  # rad/s
     zetas: FloatArray
     delays: npt.NDArray[np.int64]  # steps
+    profiles: IntArray  # the wind profile (row of plan.winds) each run flies
     shown: dict[str, FloatArray]
 
 
@@ -124,6 +201,11 @@ def sample_inputs(plan: CampaignPlan, start: int, stop: int) -> SampleInputs:
     for j, p in enumerate(plan.parameters):
         if p.column is None:
             scalars[p.name] = apply_scalar(p, deltas[:, j])
+    shown = sampled_values(list(plan.parameters), deltas)
+    profiles = np.zeros(n, dtype=np.int64)
+    if plan.has_profiles:
+        profiles = sample_profiles(plan.seed, plan.profile_probabilities, start, stop)
+        shown[PROFILE_INPUT] = profiles.astype(np.float64)
     return SampleInputs(
         columns=np.array([p.column for _, p in table], dtype=np.int64),
         scales=scales, offsets=offsets, wind_factors=scalars["wind.factor"],
@@ -131,7 +213,7 @@ def sample_inputs(plan: CampaignPlan, start: int, stop: int) -> SampleInputs:
         omegas=scalars["actuator.bandwidth"] * 2 * math.pi,
         zetas=scalars["actuator.damping"],
         delays=np.round(scalars["actuator.delay"] / model.dt).astype(np.int64),
-        shown=sampled_values(list(plan.parameters), deltas))
+        profiles=profiles, shown=shown)
 
 
 def evaluate_samples(plan: CampaignPlan, start: int, stop: int,
@@ -143,7 +225,7 @@ def evaluate_samples(plan: CampaignPlan, start: int, stop: int,
     ck.campaign_batch(model.grid, inputs.columns, inputs.scales, inputs.offsets, model.dt,
                       model.n_steps, model.x0, inputs.wind_factors, inputs.beta_maxes,
                       model.actuator, inputs.omegas, inputs.zetas, inputs.delays,
-                      model.error_limit, results)
+                      model.error_limit, results, winds=plan.winds, profiles=inputs.profiles)
     return results, inputs
 
 
@@ -177,7 +259,8 @@ def evaluate_chunk(plan: CampaignPlan, index: int, start: int, stop: int) -> Chu
         "no_critical_factor": ~np.isfinite(critical),
     }
     stats = CampaignStats()
-    stats.add(start, metrics, flags, inputs.shown)
+    stats.add(start, metrics, flags, inputs.shown,
+              inputs.profiles if plan.has_profiles else None)
     return ChunkResult(index, start, stop, stats)
 
 
@@ -201,12 +284,24 @@ class CampaignResult:
         return self.stats.runs
 
     def summary(self) -> dict[str, Any]:
-        return {"file": self.plan.file, "analysis": self.plan.title,
-                "fingerprint": self.plan.fingerprint, "seed": self.plan.seed,
-                "runs_requested": self.requested, "runs_done": self.done,
-                "complete": self.done == self.requested and not self.interrupted,
-                "dispersions": [p.describe() for p in self.plan.parameters],
-                **self.stats.summary()}
+        plan = self.plan
+        described = [p.describe() for p in plan.parameters]
+        if plan.has_profiles:
+            shares = ", ".join(f"{100 * p:.4g} %" for p in plan.profile_probabilities)
+            described.append(f"{PROFILE_INPUT}: one of {len(plan.profiles)} profiles "
+                             f"({shares})")
+        summary = {"file": plan.file, "analysis": plan.title,
+                   "fingerprint": plan.fingerprint, "seed": plan.seed,
+                   "runs_requested": self.requested, "runs_done": self.done,
+                   "complete": self.done == self.requested and not self.interrupted,
+                   "dispersions": described, **self.stats.summary()}
+        if plan.has_profiles:  # per profile: its share, runs, statistics (no worst cases)
+            summary["wind_profiles"] = [
+                {"index": k, "profile": name, "probability": float(probability),
+                 **self.stats.group_summary(k)}
+                for k, (name, probability) in enumerate(
+                    zip(plan.profile_names, plan.profile_probabilities, strict=True))]
+        return summary
 
 
 def run_campaign(plan: CampaignPlan, runs: int | None = None, chunk: int = DEFAULT_CHUNK,
@@ -234,15 +329,19 @@ def run_campaign(plan: CampaignPlan, runs: int | None = None, chunk: int = DEFAU
 
 
 def case_model(plan: CampaignPlan, index: int) -> tuple[FlightModel, float, dict[str, float]]:
-    """Run ``index``'s flight model, wind factor and sampled inputs, for a re-run alone."""
+    """Run ``index``'s flight model (with its wind profile), wind factor and sampled
+    inputs, for a re-run alone."""
     inputs = sample_inputs(plan, index, index + 1)
     grid = plan.model.grid.copy()
+    profile = int(inputs.profiles[0])
+    grid[:, pl.WIND] = plan.winds[profile]
     for k, column in enumerate(inputs.columns):
         grid[:, column] = grid[:, column] * inputs.scales[0, k] + inputs.offsets[0, k]
     model = dataclasses.replace(
         plan.model, grid=grid, beta_max=float(inputs.beta_maxes[0]),
         omega=float(inputs.omegas[0]), zeta=float(inputs.zetas[0]),
-        delay_steps=int(inputs.delays[0]))
+        delay_steps=int(inputs.delays[0]),
+        wind=plan.profiles[profile] if plan.has_profiles else plan.model.wind)
     shown = {name: float(values[0]) for name, values in inputs.shown.items()}
     return model, float(inputs.wind_factors[0]), shown
 
@@ -258,5 +357,8 @@ def run_case(path: Path | str, index: int, seed: int | None = None,
     loaded: LoadedYaml = analysis.source
     six = run_six_steps(spec, loaded, model)
     title = f"{analysis.spec.analysis} — campaign case {index} (seed {plan.seed})"
+    if plan.has_profiles:
+        profile = int(shown[PROFILE_INPUT])
+        title += f", wind profile {profile}: {plan.profile_names[profile]}"
     return AnalysisResult(loaded.file, title, plan.fingerprint, six.steps, model,
                           six.runs), shown

@@ -6,8 +6,8 @@ resubmitted or retried chunk is the same task. A worker that dies mid-chunk make
 scheduler run the chunk again elsewhere (``retries`` on top of Dask's own rescheduling);
 the client merges each chunk index once, so nothing is counted twice. A chunk of 1000 runs
 is about a second of work against a few milliseconds of task overhead and a ~0.3 MB result
-(the fixed-size sketches): well under 5 %. Unreachable scheduler: ``CampaignError`` after
-``CONNECT_TIMEOUT`` seconds.
+(the fixed-size sketches, plus ~0.3 MB per wind profile drawn from): well under 5 %.
+Unreachable scheduler: ``CampaignError`` after ``CONNECT_TIMEOUT`` seconds.
 """
 
 from __future__ import annotations

@@ -1,11 +1,13 @@
 """The campaign's batched kernel: every sample of a chunk, its own grid, all cores.
 
 Per sample (numba ``prange``): fly the loop without saturation, loss of control or rate
-limit at wind factor 0 and 1 in one pass (``pitch_loop.simulate_dual``: the two flights
-share every grid read, and the sample's scale/offset of the dispersed columns is applied
-to each row as it is read, so the shared grid is never copied), recording β(t) and the
-attitude error of both. The values are those of two ``pitch_loop.simulate`` flights on the
-copied, scaled grid, to the last bit. Work arrays are allocated once per thread and chunk,
+limit at wind factor 0 and 1 in one pass (``pitch_loop.simulate_dual_wind``: the two
+flights share every grid read, and the sample's scale/offset of the dispersed columns is
+applied to each row as it is read, with the wind column taken from the sample's wind
+profile, one of the campaign's pre-interpolated profiles, so the shared grid is never
+copied), recording β(t) and the attitude error of both. The values are those of two
+``pitch_loop.simulate`` flights on the copied, scaled grid (its wind column replaced by the
+profile), to the last bit. Work arrays are allocated once per thread and chunk,
 outside the parallel loop.
 
 Unsaturated, the loop is linear in the wind factor (Eqs. 14-15, PI + rate law, linear
@@ -50,28 +52,31 @@ _INF = math.inf
 
 
 @njit(cache=True)
-def _scaled_grid(grid: FloatArray, scale: FloatArray, offset: FloatArray,
+def _scaled_grid(grid: FloatArray, wind: FloatArray, scale: FloatArray, offset: FloatArray,
                  g: FloatArray) -> None:
-    """``g`` = the sample's grid: every column c is grid[:, c]·scale[c] + offset[c]."""
+    """``g`` = the sample's grid: every column c is grid[:, c]·scale[c] + offset[c], with
+    the wind column's values taken from ``wind`` (the sample's profile)."""
     for r in range(grid.shape[0]):
         for c in range(grid.shape[1]):
-            g[r, c] = grid[r, c] * scale[c] + offset[c]
+            value = wind[r] if c == pl.WIND else grid[r, c]
+            g[r, c] = value * scale[c] + offset[c]
 
 
 @njit(cache=True)
-def _sample(grid: FloatArray, columns: IntArray, scales: FloatArray, offsets: FloatArray,
-            dt: float, n_steps: int, x0: FloatArray, wind_factor: float, beta_max: float,
-            actuator: int, omega: float, zeta: float, delay_steps: int, error_limit: float,
-            result: FloatArray, scale: FloatArray, offset: FloatArray, history: FloatArray,
-            trace: FloatArray, g: FloatArray) -> None:
+def _sample(grid: FloatArray, wind: FloatArray, columns: IntArray, scales: FloatArray,
+            offsets: FloatArray, dt: float, n_steps: int, x0: FloatArray, wind_factor: float,
+            beta_max: float, actuator: int, omega: float, zeta: float, delay_steps: int,
+            error_limit: float, result: FloatArray, scale: FloatArray, offset: FloatArray,
+            history: FloatArray, trace: FloatArray, g: FloatArray) -> None:
     """One sample. ``scale`` … ``g`` are the calling thread's scratch, overwritten."""
     scale[:] = 1.0
     offset[:] = 0.0
     for j in range(columns.size):  # the columns are distinct (one per dispersed input)
         scale[columns[j]] = scales[j]
         offset[columns[j]] = offsets[j]
-    st0, st1, last = pl.simulate_dual(grid, scale, offset, dt, n_steps, x0, actuator, omega,
-                                      zeta, delay_steps, history, trace)
+    st0, st1, last = pl.simulate_dual_wind(grid, wind, scale, offset, dt, n_steps, x0,
+                                           actuator, omega, zeta, delay_steps, history,
+                                           trace)
     critical = _INF
     for k in range(last + 1):
         b0 = trace[k, pl.DUAL_BETA_0]
@@ -123,7 +128,7 @@ def _sample(grid: FloatArray, columns: IntArray, scales: FloatArray, offsets: Fl
         result[R_FLOWN_RATE] = rate_fs
         result[R_FLOWN_ERROR] = max_error
         return
-    _scaled_grid(grid, scale, offset, g)
+    _scaled_grid(grid, wind, scale, offset, g)
     status, _, mb, me, mr, _ = pl.simulate(g, dt, n_steps, x0, fs, beta_max, actuator, omega,
                                            zeta, delay_steps, _INF, error_limit, trace,
                                            False)
@@ -134,11 +139,12 @@ def _sample(grid: FloatArray, columns: IntArray, scales: FloatArray, offsets: Fl
 
 
 @njit(cache=True, parallel=True)
-def _campaign_batch(grid: FloatArray, columns: IntArray, scales: FloatArray,
-                    offsets: FloatArray, dt: float, n_steps: int, x0: FloatArray,
-                    wind_factors: FloatArray, beta_maxes: FloatArray, actuator: int,
-                    omegas: FloatArray, zetas: FloatArray, delays: IntArray,
-                    error_limit: float, results: FloatArray, threads: int) -> None:
+def _campaign_batch(grid: FloatArray, winds: FloatArray, profiles: IntArray,
+                    columns: IntArray, scales: FloatArray, offsets: FloatArray, dt: float,
+                    n_steps: int, x0: FloatArray, wind_factors: FloatArray,
+                    beta_maxes: FloatArray, actuator: int, omegas: FloatArray,
+                    zetas: FloatArray, delays: IntArray, error_limit: float,
+                    results: FloatArray, threads: int) -> None:
     n = wind_factors.size
     max_delay = 0
     for i in range(n):
@@ -151,21 +157,36 @@ def _campaign_batch(grid: FloatArray, columns: IntArray, scales: FloatArray,
     g = np.empty((threads, grid.shape[0], grid.shape[1]))  # pages touched only if needed
     for i in prange(n):
         t = get_thread_id()  # type: ignore[no-untyped-call]
-        _sample(grid, columns, scales[i], offsets[i], dt, n_steps, x0, wind_factors[i],
-                beta_maxes[i], actuator, omegas[i], zetas[i], delays[i], error_limit,
-                results[i], scale[t], offset[t], history[t], trace[t], g[t])
+        _sample(grid, winds[profiles[i]], columns, scales[i], offsets[i], dt, n_steps, x0,
+                wind_factors[i], beta_maxes[i], actuator, omegas[i], zetas[i], delays[i],
+                error_limit, results[i], scale[t], offset[t], history[t], trace[t], g[t])
 
 
 def campaign_batch(grid: FloatArray, columns: IntArray, scales: FloatArray,
                    offsets: FloatArray, dt: float, n_steps: int, x0: FloatArray,
                    wind_factors: FloatArray, beta_maxes: FloatArray, actuator: int,
                    omegas: FloatArray, zetas: FloatArray, delays: IntArray,
-                   error_limit: float, results: FloatArray) -> None:
+                   error_limit: float, results: FloatArray, *,
+                   winds: FloatArray | None = None, profiles: IntArray | None = None,
+                   ) -> None:
     """Evaluate every sample: ``scales``/``offsets`` are (n, len(columns)) for the grid
     columns listed in ``columns``; scalars per sample; ``results`` (n, N_RESULTS), SI/rad.
+    ``winds`` (K, grid rows) are the candidate wind profiles (unit factor, on the grid's
+    half steps) and ``profiles`` (n) the one each sample flies, which replaces the grid's
+    wind column; by default every sample flies the grid's own.
 
     Runs on numba's current thread count (``get_num_threads()`` is read here, not in the
     compiled loop, which would keep numba from caching it on disk)."""
-    _campaign_batch(grid, columns, scales, offsets, dt, n_steps, x0, wind_factors,
-                    beta_maxes, actuator, omegas, zetas, delays, error_limit, results,
-                    get_num_threads())
+    n = wind_factors.size
+    if winds is None:
+        winds = np.ascontiguousarray(grid[:, pl.WIND]).reshape(1, grid.shape[0])
+    if profiles is None:
+        profiles = np.zeros(n, dtype=np.int64)
+    if winds.ndim != 2 or winds.shape[1] != grid.shape[0] or profiles.shape != (n,):
+        raise ValueError("winds must be (K, grid rows) and profiles one index per sample")
+    if n and (profiles.min() < 0 or profiles.max() >= winds.shape[0]):
+        raise ValueError("a profile index is outside the candidate winds")
+    _campaign_batch(grid, np.ascontiguousarray(winds, dtype=np.float64),
+                    np.ascontiguousarray(profiles, dtype=np.int64), columns, scales, offsets,
+                    dt, n_steps, x0, wind_factors, beta_maxes, actuator, omegas, zetas,
+                    delays, error_limit, results, get_num_threads())

@@ -6,7 +6,7 @@ import json
 import math
 from typing import Any
 
-from reqtool.analyze.campaign import CampaignResult
+from reqtool.analyze.campaign import PROFILE_INPUT, CampaignResult
 from reqtool.load.quantities import format_number
 
 # Metric -> (label, unit, percentile levels shown: the tail that matters).
@@ -47,6 +47,34 @@ def _n(value: float | None, digits: int = 4) -> str:
     return "—" if value is None else format_number(value, digits)
 
 
+def _profile(case: dict[str, Any]) -> str:
+    profile = case["inputs"].get(PROFILE_INPUT)
+    return "" if profile is None else f", wind profile {profile:g}"
+
+
+def _profile_lines(profiles: list[dict[str, Any]]) -> list[str]:
+    """Per wind profile: its share, runs, P(loss of control) and the tails that matter."""
+    lines = ["  wind profiles (each run flies one, drawn by weight):"]
+    for entry in profiles:
+        lines.append(f"    {entry['index']}  {entry['profile']}, weight "
+                     f"{_n(100 * entry['probability'])} %: {entry['runs']} runs")
+        p = entry["probabilities"]["lost_control"]
+        if p["probability"] is None:
+            continue
+        cells = [f"P(loss of control) {_n(100 * p['probability'])} % ({p['count']} of "
+                 f"{p['runs']}; 95 % CI {_n(100 * p['ci_low'])}–{_n(100 * p['ci_high'])} %)"]
+        for name, short, levels in (("max_deflection_deg", "max |β|", ("p50", "p99")),
+                                    ("critical_wind_factor", "critical factor", ("p50", "p1"))):
+            metric = entry["metrics"][name]
+            if metric["count"]:
+                unit = SHOWN[name][1]
+                cells.append(short + " " + " ".join(
+                    f"{level} {_n(metric['percentiles'][level]['value'])}{unit}"
+                    for level in levels))
+        lines.append("       " + "; ".join(cells))
+    return lines
+
+
 def text_report(result: CampaignResult) -> str:
     s = result.summary()
     state = "complete" if s["complete"] else (
@@ -78,6 +106,9 @@ def text_report(result: CampaignResult) -> str:
                      f"{p['runs']}; 95 % CI {_n(100 * p['ci_low'])}–{_n(100 * p['ci_high'])} %)")
     if s["counters"]["numerical_failures"]:
         lines.append(f"  numerical failures (blow-up): {s['counters']['numerical_failures']}")
+    if "wind_profiles" in s:
+        lines.append("")
+        lines += _profile_lines(s["wind_profiles"])
     lines.append("  [brackets: 95 % confidence intervals; — = needs more runs]")
     lines.append("")
     lines.append("  worst cases (re-run one alone: reqtool analyze "
@@ -85,7 +116,8 @@ def text_report(result: CampaignResult) -> str:
     for name, (label, unit, _) in SHOWN.items():
         worst = s["metrics"][name]["worst"][:3]
         if worst:
-            shown = ", ".join(f"case {c['case']} ({_n(c['value'])}{unit})" for c in worst)
+            shown = ", ".join(f"case {c['case']} ({_n(c['value'])}{unit}{_profile(c)})"
+                              for c in worst)
             lines.append(f"    {label}: {shown}")
     if s["lost_control_cases"]:
         lines.append("    loss of control: " + ", ".join(

@@ -13,7 +13,9 @@ order-statistic interval [X_(l), X_(u)] with l, u from Binomial(n, p) quantiles
 (P(l <= B < u) >= 95 %), widened outwards to the bins' edges (so still >= 95 %). When n is
 too small for a bound (l < 1 or u > n) the bound is None: "needs more runs".
 The worst ``WORST`` runs of each metric are kept with their run index and sampled inputs.
-Probabilities get a Clopper-Pearson (exact binomial) 95 % interval.
+Probabilities get a Clopper-Pearson (exact binomial) 95 % interval. Runs may also be
+grouped (by the wind profile they fly): each group keeps its own sketches and counters
+(``GroupStats``, about 0.3 MB each), merged as exactly as the whole.
 """
 
 from __future__ import annotations
@@ -178,9 +180,63 @@ METRICS: dict[str, tuple[bool, str]] = {
 COUNTERS = ("lost_control", "saturated", "numerical_failures", "no_critical_factor")
 
 
+def _metric_summary(name: str, sketch: Sketch) -> dict[str, Any]:
+    return {"description": METRICS[name][1],
+            "count": sketch.count, "undefined": sketch.undefined,
+            "min": sketch.minimum if sketch.count else None,
+            "max": sketch.maximum if sketch.count else None,
+            "mean": sketch.mean(),
+            "percentiles": {level_name(p): sketch.percentile(p) for p in LEVELS}}
+
+
+def _probabilities(runs: int, counters: dict[str, int]) -> dict[str, Any]:
+    flown = runs - counters["numerical_failures"]
+    probabilities = {}
+    for name in ("lost_control", "saturated"):
+        low, high = clopper_pearson(counters[name], flown)
+        probabilities[name] = {"count": counters[name], "runs": flown,
+                               "probability": counters[name] / flown if flown else None,
+                               "ci_low": low, "ci_high": high}
+    return probabilities
+
+
+@dataclass(slots=True)
+class GroupStats:
+    """The sketches and counters of one group of runs (those flying one wind profile)."""
+
+    runs: int = 0
+    sketches: dict[str, Sketch] = field(
+        default_factory=lambda: {name: Sketch() for name in METRICS})
+    counters: dict[str, int] = field(default_factory=lambda: dict.fromkeys(COUNTERS, 0))
+
+    def add(self, metrics: dict[str, FloatArray], flags: dict[str, Any]) -> None:
+        self.runs += len(next(iter(metrics.values())))
+        for name, values in metrics.items():
+            self.sketches[name].add(values)
+        for name in COUNTERS:
+            self.counters[name] += int(np.count_nonzero(flags[name]))
+
+    def merge(self, other: GroupStats) -> None:
+        self.runs += other.runs
+        for name, sketch in other.sketches.items():
+            self.sketches[name].merge(sketch)
+        for name, count in other.counters.items():
+            self.counters[name] += count
+
+    def summary(self) -> dict[str, Any]:
+        """Like ``CampaignStats.summary`` without the worst cases."""
+        return {"runs": self.runs,
+                "metrics": {name: _metric_summary(name, sketch)
+                            for name, sketch in self.sketches.items()},
+                "probabilities": _probabilities(self.runs, self.counters),
+                "counters": dict(self.counters)}
+
+
 @dataclass(slots=True)
 class CampaignStats:
-    """Everything a campaign keeps: per-metric sketches, counters and the worst cases."""
+    """Everything a campaign keeps: per-metric sketches, counters and the worst cases, and
+    per group of runs (``groups``, keyed by the group index; empty unless runs are grouped)
+    their own sketches and counters."""
 
     runs: int = 0
     sketches: dict[str, Sketch] = field(
@@ -189,12 +245,21 @@ class CampaignStats:
     worst: dict[str, Worst] = field(
         default_factory=lambda: {name: Worst(high) for name, (high, _) in METRICS.items()})
     lost_control_cases: list[int] = field(default_factory=list)  # first WORST indices
+    groups: dict[int, GroupStats] = field(default_factory=dict)
 
     def add(self, start: int, metrics: dict[str, FloatArray], flags: dict[str, Any],
-            inputs: dict[str, FloatArray]) -> None:
-        """Add runs start .. start + n - 1 (``metrics`` and ``flags`` arrays of length n)."""
+            inputs: dict[str, FloatArray], groups: npt.NDArray[np.int64] | None = None,
+            ) -> None:
+        """Add runs start .. start + n - 1 (``metrics`` and ``flags`` arrays of length n);
+        ``groups`` (length n) the group index of each run, if they are grouped."""
         n = len(next(iter(metrics.values())))
         self.runs += n
+        if groups is not None:
+            for group in np.unique(groups):
+                chosen = groups == group
+                self.groups.setdefault(int(group), GroupStats()).add(
+                    {k: v[chosen] for k, v in metrics.items()},
+                    {k: np.asarray(v)[chosen] for k, v in flags.items()})
         for name, values in metrics.items():
             self.sketches[name].add(values)
             high = METRICS[name][0]
@@ -224,36 +289,34 @@ class CampaignStats:
             self.counters[name] += count
         self.lost_control_cases = sorted(self.lost_control_cases
                                          + other.lost_control_cases)[:WORST]
+        for group, stats in other.groups.items():
+            self.groups.setdefault(group, GroupStats()).merge(stats)
 
     def nbytes(self) -> int:
-        """Bytes of the sketches: fixed, whatever the number of runs."""
-        return sum(s.nbytes() for s in self.sketches.values())
+        """Bytes of the sketches: fixed, whatever the number of runs (a fixed amount more
+        per group)."""
+        return sum(s.nbytes() for s in self.sketches.values()) + sum(
+            s.nbytes() for g in self.groups.values() for s in g.sketches.values())
 
     def kept_cases(self) -> int:
         """Runs kept with their inputs: at most WORST per metric plus WORST lost-control."""
         return sum(len(w.cases) for w in self.worst.values()) + len(self.lost_control_cases)
 
     def summary(self) -> dict[str, Any]:
-        """JSON-ready: per metric the percentiles with CIs, mean, min, max; probabilities."""
+        """JSON-ready: per metric the percentiles with CIs, mean, min, max; probabilities.
+        (The groups' summaries: ``group_summary``.)"""
         metrics: dict[str, Any] = {}
         for name, sketch in self.sketches.items():
             metrics[name] = {
-                "description": METRICS[name][1],
-                "count": sketch.count, "undefined": sketch.undefined,
-                "min": sketch.minimum if sketch.count else None,
-                "max": sketch.maximum if sketch.count else None,
-                "mean": sketch.mean(),
-                "percentiles": {level_name(p): sketch.percentile(p) for p in LEVELS},
+                **_metric_summary(name, sketch),
                 "worst": [{"case": c.index, "value": c.value, "results": c.results,
                            "inputs": c.inputs} for c in self.worst[name].cases],
             }
-        flown = self.runs - self.counters["numerical_failures"]
-        probabilities = {}
-        for name in ("lost_control", "saturated"):
-            low, high = clopper_pearson(self.counters[name], flown)
-            probabilities[name] = {"count": self.counters[name], "runs": flown,
-                                   "probability": self.counters[name] / flown if flown else None,
-                                   "ci_low": low, "ci_high": high}
-        return {"runs": self.runs, "metrics": metrics, "probabilities": probabilities,
+        return {"runs": self.runs, "metrics": metrics,
+                "probabilities": _probabilities(self.runs, self.counters),
                 "counters": dict(self.counters),
                 "lost_control_cases": list(self.lost_control_cases)}
+
+    def group_summary(self, group: int) -> dict[str, Any]:
+        """The summary of one group (no runs yet: an empty one)."""
+        return self.groups.get(group, GroupStats()).summary()

@@ -10,6 +10,12 @@ over the whole flight. An optional correlation matrix couples the inputs it name
 Gaussian copula: uniform inputs get the rank correlation of the normal one). Spreads are
 checked with units and positions by ``reqtool.analyze.dispersions.check_dispersions``.
 
+``wind.profiles`` lists whole alternative wind profiles: each run flies one of them, drawn
+with the given ``weights`` (default: equal) independently of every other input. The file's
+own ``wind.profile`` is candidate 0 unless ``include_nominal: false``; the candidates are
+numbered in order (the file's, then ``profiles[0]``, ...). The gust and the wind factor
+(and its dispersion) apply on top of whichever profile a run flies.
+
     dispersions:
       runs: 10000
       seed: 1
@@ -22,6 +28,11 @@ checked with units and positions by ``reqtool.analyze.dispersions.check_dispersi
         beta_max: {std: 0.05 deg}
       wind:
         factor: {std: 0.3}
+        profiles:            # alternative profiles, same schema as wind.profile
+          - synthetic: {peak: -14 m/s, build_up_altitude: 2 km, decay_start: 15 km,
+                        decay_end: 19 km}
+          - csv: {file: winds/july.csv, axis_column: h_m, speed_column: v_ms}
+        weights: [2, 1, 1]   # wind.profile (profile 0), then profiles[0], profiles[1]
       correlation:
         names: [vehicle.mu_alpha, vehicle.Z_alpha]
         matrix: [[1, 0.8], [0.8, 1]]
@@ -29,10 +40,13 @@ checked with units and positions by ``reqtool.analyze.dispersions.check_dispersi
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, StrictStr, model_validator
 from pydantic_core import PydanticCustomError
+
+if TYPE_CHECKING:  # spec.py imports this module; it resolves the name (model_rebuild)
+    from reqtool.analyze.spec import WindProfileSpec
 
 Spread = StrictStr | float
 
@@ -88,6 +102,15 @@ class ActuatorDispersions(_Strict):
 
 class WindDispersions(_Strict):
     factor: Dispersion | None = None
+    profiles: list[WindProfileSpec] | None = Field(
+        None, min_length=1, description="Alternative wind profiles (schema of wind.profile); "
+                                        "each run flies one")
+    weights: list[float] | None = Field(
+        None, description="Relative frequency of each candidate profile: the file's "
+                          "wind.profile first (unless include_nominal is false), then "
+                          "profiles in order; default equal")
+    include_nominal: bool = Field(
+        True, description="The file's wind.profile is candidate 0 of the draw")
 
 
 class Correlation(_Strict):
@@ -101,16 +124,17 @@ class Dispersions(_Strict):
     vehicle: VehicleDispersions = VehicleDispersions()
     controller: ControllerDispersions = ControllerDispersions()
     actuator: ActuatorDispersions = ActuatorDispersions()
-    wind: WindDispersions = WindDispersions()
+    wind: WindDispersions = Field(default_factory=lambda: WindDispersions())
     correlation: Correlation | None = None
 
     def items(self) -> list[tuple[str, Dispersion]]:
-        """(``section.field``, dispersion) of every dispersed input, in file-model order."""
+        """(``section.field``, dispersion) of every dispersed input, in file-model order
+        (the alternative wind profiles are not among them: see ``wind.profiles``)."""
         found: list[tuple[str, Dispersion]] = []
         for section in ("vehicle", "controller", "actuator", "wind"):
             group = getattr(self, section)
             for name in type(group).model_fields:
                 value = getattr(group, name)
-                if value is not None:
+                if isinstance(value, Dispersion):
                     found.append((f"{section}.{name}", value))
         return found

@@ -9,6 +9,12 @@ run *i*'s own block of counters (one block of four 64-bit words per four inputs)
 become uniforms in (0, 1), then standard normals by the inverse normal CDF, then correlated
 normals z = L·n with L·Lᵀ = C. A normal input takes δ = σ·z; a uniform input takes
 δ = h·(2Φ(z) - 1) (Gaussian copula).
+
+The wind profile a run flies (``dispersions.wind.profiles``) is drawn from a second Philox
+stream of the same seed (``PROFILE_STREAM``), one counter per run: a uniform u of run i's
+counter picks candidate k where the cumulative weights first exceed u·Σw. It is independent
+of every other input, and adding or removing profiles leaves the other inputs' samples as
+they were.
 """
 
 from __future__ import annotations
@@ -20,7 +26,7 @@ import numpy as np
 import numpy.typing as npt
 
 from reqtool.analyze.dispersion_spec import Dispersion
-from reqtool.analyze.spec import AnalysisSpec
+from reqtool.analyze.spec import AnalysisSpec, WindProfileSpec, dotted
 from reqtool.load.diagnostics import SourceError
 from reqtool.load.quantities import (
     ACCELERATION,
@@ -40,6 +46,9 @@ from reqtool.load.yaml_reader import LoadedYaml
 from reqtool.physics import pitch_loop as pl
 
 FloatArray = npt.NDArray[np.float64]
+IntArray = npt.NDArray[np.int64]
+
+PROFILE_STREAM = 1  # SeedSequence spawn key of the wind-profile draw's own Philox stream
 
 # What each dispersible input is: its unit kinds (None: dimensionless) and, for table
 # inputs, the kernel grid column it scales.
@@ -80,7 +89,7 @@ class Parameter:
 
 
 def _fail(loaded: LoadedYaml, path: tuple[str | int, ...], message: str) -> SourceError:
-    where = ".".join(str(p) for p in ("dispersions", *path))
+    where = dotted(("dispersions", *path))
     return SourceError(loaded.file, f"{where}: {message}",
                        loaded.position(("dispersions", *path))
                        or loaded.position(("dispersions",)))
@@ -151,7 +160,7 @@ def dispersion_plan(spec: AnalysisSpec, loaded: LoadedYaml,
                           "e.g. 'dispersions: {vehicle: {mu_alpha: {std: 10 %}}}'",
                           loaded.position(()))
     parameters = [_parameter(spec, loaded, name, item) for name, item in dispersions.items()]
-    if not parameters:
+    if not parameters and not profile_candidates(spec, loaded):
         raise _fail(loaded, (), "nothing is dispersed; give at least one input, e.g. "
                     "'vehicle: {mu_alpha: {std: 10 %}}'")
     factor = np.eye(len(parameters))
@@ -165,6 +174,9 @@ def _correlation_factor(parameters: list[Parameter], names: list[str],
                         matrix: list[list[float]], loaded: LoadedYaml) -> FloatArray:
     index = {p.name: i for i, p in enumerate(parameters)}
     for position, name in enumerate(names):
+        if name == "wind.profile":
+            raise _fail(loaded, ("correlation", "names", position), "the wind profile is "
+                        "drawn independently of every other input; it cannot be correlated")
         if name not in index:
             known = ", ".join(index)
             raise _fail(loaded, ("correlation", "names", position),
@@ -199,12 +211,100 @@ def _correlation_factor(parameters: list[Parameter], names: list[str],
 
 
 def check_dispersions(spec: AnalysisSpec, loaded: LoadedYaml) -> None:
-    """Validate the ``dispersions:`` section (called by ``load_spec``)."""
+    """Validate the ``dispersions:`` section (called by ``load_spec``). A CSV profile's file
+    is read, and checked, when a campaign is planned (``campaign.campaign_plan``)."""
+    profile_candidates(spec, loaded)
     dispersion_plan(spec, loaded)
 
 
-def philox_key(seed: int) -> npt.NDArray[np.uint64]:
-    return np.asarray(np.random.SeedSequence(seed).generate_state(2, np.uint64), dtype=np.uint64)
+@dataclass(frozen=True, slots=True)
+class ProfileCandidate:
+    """One wind profile a campaign run may fly: the file's ``wind.profile`` or an entry of
+    ``dispersions.wind.profiles``; ``probability`` is its weight over the weights' sum."""
+
+    name: str  # "wind.profile" or "dispersions.wind.profiles[i]"
+    path: tuple[str | int, ...]  # where it is in the analysis file
+    spec: WindProfileSpec
+    probability: float
+
+    def describe(self) -> str:
+        profile = self.spec
+        if profile.synthetic is not None:
+            what = f"synthetic, peak {profile.synthetic.peak}"
+        elif profile.table is not None:
+            axis = "altitude" if profile.table[0].h is not None else "time"
+            what = f"table of {len(profile.table)} rows over {axis}"
+        else:
+            assert profile.csv is not None
+            what = f"csv {profile.csv.file}"
+        return f"{self.name} ({what})"
+
+
+def profile_candidates(spec: AnalysisSpec, loaded: LoadedYaml) -> list[ProfileCandidate]:
+    """The wind profiles a campaign draws from, in index order, with their probabilities;
+    [] when the file gives no ``dispersions.wind.profiles`` (every run flies wind.profile)."""
+    dispersions = spec.dispersions
+    if dispersions is None:
+        return []
+    wind = dispersions.wind
+    if wind.profiles is None:
+        if wind.weights is not None:
+            raise _fail(loaded, ("wind", "weights"), "weights without profiles: list the "
+                        "alternative wind profiles under 'profiles', or drop 'weights'")
+        if not wind.include_nominal:
+            raise _fail(loaded, ("wind", "include_nominal"), "false without profiles would "
+                        "leave no wind profile to fly; list alternative profiles under "
+                        "'profiles', or drop 'include_nominal'")
+        return []
+    found: list[tuple[str, tuple[str | int, ...], WindProfileSpec]] = []
+    if wind.include_nominal:
+        found.append(("wind.profile", ("wind", "profile"), spec.wind.profile))
+    for index, profile in enumerate(wind.profiles):
+        path: tuple[str | int, ...] = ("dispersions", "wind", "profiles", index)
+        found.append((dotted(path), path, profile))
+    weights = [1.0] * len(found) if wind.weights is None else list(wind.weights)
+    if len(weights) != len(found):
+        names = (["wind.profile (the file's)"] if wind.include_nominal else []) + [
+            f"profiles[{i}]" for i in range(len(wind.profiles))]
+        raise _fail(loaded, ("wind", "weights"), f"{len(weights)} weights for {len(found)} "
+                    f"candidate profiles; give one weight per candidate, in order: "
+                    f"{', '.join(names)}")
+    for index, weight in enumerate(weights):
+        if not math.isfinite(weight):
+            raise _fail(loaded, ("wind", "weights", index), f"{weight!r} is not a finite "
+                        "number")
+        if weight < 0:
+            raise _fail(loaded, ("wind", "weights", index), f"negative weight ({weight:g}); "
+                        "weights are relative frequencies, >= 0")
+    total = math.fsum(weights)
+    if not total > 0:
+        raise _fail(loaded, ("wind", "weights"), "the weights sum to 0: no profile could be "
+                    "drawn; give at least one a positive weight")
+    return [ProfileCandidate(name, path, profile, weight / total)
+            for (name, path, profile), weight in zip(found, weights, strict=True)]
+
+
+def sample_profiles(seed: int, probabilities: FloatArray, start: int, stop: int) -> IntArray:
+    """The candidate profile index of runs [start, stop): run i's comes from counter i of
+    the seed's own profile stream, the same whatever ``start``; candidate k is drawn with
+    probability ``probabilities[k]`` (one of zero is never drawn)."""
+    generator = np.random.Philox(key=philox_key(seed, PROFILE_STREAM))
+    generator.advance(start)  # one counter (four words) per run; the first word is used
+    raw = generator.random_raw((stop - start) * 4).reshape(stop - start, 4)[:, 0]
+    uniform = ((raw >> np.uint64(11)).astype(np.float64) + 0.5) * 2.0**-53
+    weights = np.asarray(probabilities, dtype=np.float64)
+    cumulative = np.cumsum(weights)
+    index = np.searchsorted(cumulative, uniform * cumulative[-1], side="right")
+    last = int(np.flatnonzero(weights > 0)[-1])  # u·Σw rounded up to Σw: the last drawable
+    return np.asarray(np.minimum(index, last), dtype=np.int64)
+
+
+def philox_key(seed: int, stream: int = 0) -> npt.NDArray[np.uint64]:
+    """The Philox key of ``seed``'s stream 0 (the dispersed inputs) or of another stream
+    (``PROFILE_STREAM``): independent streams of one seed."""
+    sequence = (np.random.SeedSequence(seed) if stream == 0
+                else np.random.SeedSequence(seed, spawn_key=(stream,)))
+    return np.asarray(sequence.generate_state(2, np.uint64), dtype=np.uint64)
 
 
 def standard_normals(seed: int, start: int, stop: int, count: int) -> FloatArray:

@@ -18,7 +18,7 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, StrictStr, ValidationError, model_validator
 from pydantic_core import PydanticCustomError
 
-from reqtool.analyze.dispersion_spec import Dispersions
+from reqtool.analyze.dispersion_spec import Dispersions, WindDispersions
 from reqtool.load.diagnostics import Position, SourceError
 from reqtool.load.model import QuantityField
 from reqtool.load.quantities import (
@@ -213,6 +213,12 @@ class WindProfileSpec(_Strict):
         return self
 
 
+# dispersions.wind.profiles holds WindProfileSpec; dispersion_spec.py cannot import this
+# module (it is imported by it), so its forward reference is resolved here.
+WindDispersions.model_rebuild(_types_namespace={"WindProfileSpec": WindProfileSpec})
+Dispersions.model_rebuild()
+
+
 class Wind(_Strict):
     profile: WindProfileSpec
     gust: Gust | None = None
@@ -302,7 +308,9 @@ def load_spec(path: Path | str, display: str | None = None) -> tuple[AnalysisSpe
 def _source_error(exc: ValidationError, loaded: LoadedYaml) -> SourceError:
     error = exc.errors()[0]
     loc = tuple(error["loc"])
-    where = ".".join(str(part) for part in loc)
+    # dispersions.wind.profiles[1].synthetic.peak; elsewhere (older messages, and tests
+    # that read them) list items are still written pydantic's way: vehicle.table.1.u
+    where = dotted(loc) if loc[:1] == ("dispersions",) else ".".join(str(p) for p in loc)
     kind = error["type"]
     message = error["msg"]
     if kind == "extra_forbidden":
@@ -344,6 +352,14 @@ def _inner_model(annotation: Any) -> Any:
     return None
 
 
+def dotted(path: tuple[Any, ...]) -> str:
+    """A field path as users write it: ``dispersions.wind.profiles[1].table[0].h``."""
+    text = ""
+    for part in path:
+        text += f"[{part}]" if isinstance(part, int) else (f".{part}" if text else str(part))
+    return text
+
+
 def _check_times(rows: list[Any], key: str, loaded: LoadedYaml, path: PathKey,
                  unit: str = "s") -> None:
     previous: float | None = None
@@ -355,7 +371,7 @@ def _check_times(rows: list[Any], key: str, loaded: LoadedYaml, path: PathKey,
             what = "duplicate" if value.value == previous else "out of order"
             raise SourceError(
                 loaded.file,
-                f"{'.'.join(map(str, path))}[{index}].{key}: {what} ({value} after "
+                f"{dotted(path)}[{index}].{key}: {what} ({value} after "
                 f"{previous:g} {unit}); rows must be sorted by strictly increasing {key}",
                 loaded.position((*path, index, key)))
         previous = value.value
@@ -375,16 +391,10 @@ def check_tables(spec: AnalysisSpec, loaded: LoadedYaml) -> None:
                 raise SourceError(loaded.file, f"controller.lqr.times[{index}]: times must be "
                                   "strictly increasing",
                                   loaded.position(("controller", "lqr", "times", index)))
-    table = spec.wind.profile.table
-    if table is not None:
-        axis = "h" if table[0].h is not None else "t"
-        for index, row in enumerate(table):
-            if getattr(row, axis) is None:
-                raise SourceError(
-                    loaded.file, f"wind.profile.table[{index}]: every row must use '{axis}' "
-                    "like the first row", loaded.position(("wind", "profile", "table", index)))
-        _check_times(table, axis, loaded, ("wind", "profile", "table"),
-                     "m" if axis == "h" else "s")
+    check_wind_table(spec.wind.profile, loaded, ("wind", "profile"))
+    if spec.dispersions is not None:
+        for index, profile in enumerate(spec.dispersions.wind.profiles or ()):
+            check_wind_table(profile, loaded, ("dispersions", "wind", "profiles", index))
     search = spec.criteria.wind_factor_search
     if not search.resolution < search.max - search.min:
         raise SourceError(loaded.file, "criteria.wind_factor_search.resolution must be "
@@ -393,3 +403,17 @@ def check_tables(spec: AnalysisSpec, loaded: LoadedYaml) -> None:
     if not math.isfinite(spec.actuator.beta_max.value):
         raise SourceError(loaded.file, "actuator.beta_max must be finite",
                           loaded.position(("actuator", "beta_max")))
+
+
+def check_wind_table(profile: WindProfileSpec, loaded: LoadedYaml, path: PathKey) -> None:
+    """A wind table (at ``path``): one axis for every row, strictly increasing."""
+    table = profile.table
+    if table is None:
+        return
+    axis = "h" if table[0].h is not None else "t"
+    for index, row in enumerate(table):
+        if getattr(row, axis) is None:
+            raise SourceError(
+                loaded.file, f"{dotted((*path, 'table', index))}: every row must use "
+                f"'{axis}' like the first row", loaded.position((*path, "table", index)))
+    _check_times(table, axis, loaded, (*path, "table"), "m" if axis == "h" else "s")

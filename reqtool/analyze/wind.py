@@ -11,6 +11,7 @@ from __future__ import annotations
 import csv
 import io
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -29,6 +30,7 @@ from reqtool.load.quantities import (
 )
 
 FloatArray = npt.NDArray[np.float64]
+Locate = Callable[[str], Position | None]  # a csv: field's name -> its place in the file
 
 BUILD_UP_EXPONENT = 0.9
 
@@ -92,8 +94,12 @@ def synthetic_speed(altitude: FloatArray, peak: float, build_up: float, decay_st
 
 
 def build_wind(spec: WindProfileSpec, gust: Gust | None, base_dir: Path, yaml_file: str,
+               where: str = "wind.profile", locate: Locate | None = None,
                ) -> tuple[WindProfile, bytes | None]:
-    """The profile of an analysis file and the raw bytes of its CSV (for the fingerprint)."""
+    """The profile of an analysis file and the raw bytes of its CSV (for the fingerprint).
+    ``where`` names the profile's field in messages (an alternative profile of a campaign:
+    ``dispersions.wind.profiles[i]``); ``locate`` gives the place of a field of its
+    ``csv:`` mapping in the analysis file (by name: 'file', 'axis_unit', 'speed_unit')."""
     discrete = None
     if gust is not None:
         discrete = DiscreteGust(gust.amplitude.value, gust.altitude.value, gust.ramp.value,
@@ -110,30 +116,34 @@ def build_wind(spec: WindProfileSpec, gust: Gust | None, base_dir: Path, yaml_fi
         speeds = np.array([row.speed.value for row in spec.table])
         return WindProfile(axis, points, speeds, gust=discrete), None
     assert spec.csv is not None
-    points, speeds, raw = read_wind_csv(spec.csv, base_dir, yaml_file)
+    points, speeds, raw = read_wind_csv(spec.csv, base_dir, yaml_file, f"{where}.csv", locate)
     return WindProfile(spec.csv.axis, points, speeds, gust=discrete), raw
 
 
-def _unit_factor(unit: str, kind: QuantityKind, field: str, yaml_file: str) -> float:
+def _unit_factor(unit: str, kind: QuantityKind, field: str, yaml_file: str, where: str,
+                 locate: Locate | None) -> float:
     try:
         return parse_quantity(f"1 {unit}", (kind,), minimum=None).value
     except QuantityError as exc:
-        raise SourceError(yaml_file, f"wind.profile.csv.{field}: {exc.message}") from None
+        raise SourceError(yaml_file, f"{where}.{field}: {exc.message}",
+                          locate(field) if locate else None) from None
 
 
 def read_wind_csv(spec: WindCsv, base_dir: Path, yaml_file: str,
+                  where: str = "wind.profile.csv", locate: Locate | None = None,
                   ) -> tuple[FloatArray, FloatArray, bytes]:
-    """Read a two-column wind CSV (header row, then numbers); SourceError on any defect."""
+    """Read a two-column wind CSV (header row, then numbers); SourceError on any defect.
+    ``where`` is the ``csv:`` mapping's name in messages, ``locate`` its fields' places."""
     path = (base_dir / spec.file)
     shown = str(Path(yaml_file).parent / spec.file) if yaml_file else str(path)
     try:
         raw = path.read_bytes()
     except OSError as exc:
-        raise SourceError(yaml_file, f"wind.profile.csv.file: cannot read '{shown}': "
-                          f"{exc.strerror or exc}") from None
+        raise SourceError(yaml_file, f"{where}.file: cannot read '{shown}': "
+                          f"{exc.strerror or exc}", locate("file") if locate else None) from None
     axis_kind = LENGTH if spec.axis == "altitude" else DURATION
-    axis_factor = _unit_factor(spec.axis_unit, axis_kind, "axis_unit", yaml_file)
-    speed_factor = _unit_factor(spec.speed_unit, SPEED, "speed_unit", yaml_file)
+    axis_factor = _unit_factor(spec.axis_unit, axis_kind, "axis_unit", yaml_file, where, locate)
+    speed_factor = _unit_factor(spec.speed_unit, SPEED, "speed_unit", yaml_file, where, locate)
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError:
@@ -146,7 +156,7 @@ def read_wind_csv(spec: WindCsv, base_dir: Path, yaml_file: str,
     for field, name in (("axis_column", spec.axis_column), ("speed_column", spec.speed_column)):
         if name not in header:
             raise SourceError(
-                shown, f"no column '{name}' (wind.profile.csv.{field} in {yaml_file}); the "
+                shown, f"no column '{name}' ({where}.{field} in {yaml_file}); the "
                 f"header has: {', '.join(header) or 'nothing'}", Position(1, 1))
         columns.append(header.index(name))
     points: list[float] = []

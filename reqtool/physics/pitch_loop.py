@@ -289,9 +289,10 @@ N_DUAL = 4
 
 
 @njit(cache=True, inline="always")
-def _scaled_row(grid: FloatArray, r: int, scale: FloatArray, offset: FloatArray,
-                ) -> tuple[float, ...]:
-    """Grid row ``r`` with every column c taken as grid[r, c]·scale[c] + offset[c]."""
+def _scaled_row(grid: FloatArray, wind: FloatArray, r: int, scale: FloatArray,
+                offset: FloatArray) -> tuple[float, ...]:
+    """Grid row ``r`` with every column c taken as grid[r, c]·scale[c] + offset[c], except
+    the wind column, whose value is read from ``wind[r]`` instead of grid[r, WIND]."""
     g = grid[r]
     return (g[0] * scale[0] + offset[0], g[1] * scale[1] + offset[1],
             g[2] * scale[2] + offset[2], g[3] * scale[3] + offset[3],
@@ -299,7 +300,7 @@ def _scaled_row(grid: FloatArray, r: int, scale: FloatArray, offset: FloatArray,
             g[6] * scale[6] + offset[6], g[7] * scale[7] + offset[7],
             g[8] * scale[8] + offset[8], g[9] * scale[9] + offset[9],
             g[10] * scale[10] + offset[10], g[11] * scale[11] + offset[11],
-            g[12] * scale[12] + offset[12], g[13] * scale[13] + offset[13],
+            wind[r] * scale[12] + offset[12], g[13] * scale[13] + offset[13],
             g[14] * scale[14] + offset[14])
 
 
@@ -353,14 +354,29 @@ def simulate_dual(grid: FloatArray, scale: FloatArray, offset: FloatArray, dt: f
                   n_steps: int, x0: FloatArray, actuator: int, omega: float, zeta: float,
                   delay_steps: int, history: FloatArray, out: FloatArray,
                   ) -> tuple[int, int, int]:
-    """Fly the unsaturated loop at wind factors 0 and 1 in one pass, on a scaled grid.
+    """Fly the unsaturated loop at wind factors 0 and 1 in one pass, on a scaled grid:
+    ``simulate_dual_wind`` with the grid's own wind column (see there)."""
+    return simulate_dual_wind(grid, grid[:, WIND], scale, offset, dt, n_steps, x0, actuator,
+                              omega, zeta, delay_steps, history, out)
+
+
+@njit(cache=True)
+def simulate_dual_wind(grid: FloatArray, wind: FloatArray, scale: FloatArray,
+                       offset: FloatArray, dt: float, n_steps: int, x0: FloatArray,
+                       actuator: int, omega: float, zeta: float, delay_steps: int,
+                       history: FloatArray, out: FloatArray) -> tuple[int, int, int]:
+    """Fly the unsaturated loop at wind factors 0 and 1 in one pass, on a scaled grid whose
+    wind column is ``wind`` (length 2·n_steps + 1: a wind profile on the grid's half steps,
+    at unit factor; ``grid[:, WIND]`` itself for the grid's own profile).
 
     Equivalent to two ``simulate`` calls (wind factor 0, then 1) with β_max, rate limit
     and error limit all ``inf`` on the grid whose every column c is
     ``grid[:, c]·scale[c] + offset[c]`` (``scale``/``offset``: length ``N_COLUMNS``, 1 and
-    0 for a column left alone), and the same floating-point operations in the same order:
-    the recorded values are the same to the last bit. The two flights share every grid
-    read and the scaling, which is done row by row, so the grid is never copied.
+    0 for a column left alone) after its wind column is replaced by ``wind``, and the same
+    floating-point operations in the same order: the recorded values are the same to the
+    last bit. The two flights share every grid read and the scaling, which is done row by
+    row, so the grid is never copied (nor is its wind column replaced: the value is read
+    from ``wind`` as each row is read).
 
     Records, per step boundary, β and θ - θ_ref of both flights in ``out``
     ((n_steps + 1, N_DUAL), columns ``DUAL_*``). ``history`` is scratch for the transport
@@ -368,7 +384,7 @@ def simulate_dual(grid: FloatArray, scale: FloatArray, offset: FloatArray, dt: f
     flight blows up (as ``simulate`` decides it); a flight still running then is reported
     ``STATUS_OK``. Returns (status at factor 0, status at factor 1, last step recorded).
     """
-    row = _scaled_row(grid, 0, scale, offset)
+    row = _scaled_row(grid, wind, 0, scale, offset)
     # Flight a: wind factor 0; flight b: wind factor 1 (x0[W] is air-relative).
     w_a = x0[W] + 0.0 * row[WIND]
     w_b = x0[W] + 1.0 * row[WIND]
@@ -435,8 +451,8 @@ def simulate_dual(grid: FloatArray, scale: FloatArray, offset: FloatArray, dt: f
             break
         if step == n_steps:
             break
-        mid = _scaled_row(grid, 2 * step + 1, scale, offset)
-        end = _scaled_row(grid, 2 * step + 2, scale, offset)
+        mid = _scaled_row(grid, wind, 2 * step + 1, scale, offset)
+        end = _scaled_row(grid, wind, 2 * step + 2, scale, offset)
         # k2
         _, dw2_a, dq2_a, e2_a, d12_a, d22_a = _linear_rates(
             w_a + half * dw1_a, th_a + half * q_a, q_a + half * dq1_a, z_a + half * e_a,

@@ -34,6 +34,19 @@ def test_results_equal_the_local_run(tmp_path: Path, threads_cluster: Any) -> No
     assert json_text(remote, include_timing=False) == local
 
 
+def test_wind_profiles_on_dask_equal_the_local_run(tmp_path: Path,
+                                                   threads_cluster: Any) -> None:
+    """Each run's drawn wind profile, and the per-profile statistics, are the same there."""
+    dispersions = {"seed": 2, "wind": {"factor": {"std": 0.5}, "weights": [1, 2], "profiles": [
+        {"table": [{"h": "0 m", "speed": "0 m/s"}, {"h": "5 km", "speed": "-16 m/s"},
+                   {"h": "18 km", "speed": "0 m/s"}]}]}}
+    plan = campaign_plan(campaign_file(tmp_path, dispersions))
+    local = json_text(run_campaign(plan, 120, 50), include_timing=False)
+    remote = run_campaign(plan, 120, 30, scheduler=threads_cluster.scheduler_address)
+    assert '"wind_profiles"' in local
+    assert json_text(remote, include_timing=False) == local
+
+
 def test_cli_with_the_scheduler_from_the_environment(cli: Any, tmp_path: Path,
                                                      threads_cluster: Any,
                                                      monkeypatch: pytest.MonkeyPatch) -> None:
