@@ -220,9 +220,16 @@ class ArtifactStore:
 
         analysis = load_analysis(path, key)
         inputs = {key: file_fingerprint(path)}
-        wind_csv = analysis.spec.wind.profile.csv
-        if wind_csv is not None:
-            data_file = (path.parent / wind_csv.file).resolve()
+        profiles = [analysis.spec.wind.profile]
+        dispersions = analysis.spec.dispersions
+        if dispersions is not None and dispersions.wind is not None:
+            profiles += dispersions.wind.profiles or []  # the campaign's alternative winds
+        for profile in profiles:
+            if profile.csv is None:
+                continue
+            data_file = (path.parent / profile.csv.file).resolve()
+            if not data_file.is_file():
+                continue  # the campaign reports it when it runs
             try:
                 inputs[self.relative(data_file)] = file_fingerprint(data_file)
             except ValueError:

@@ -195,3 +195,22 @@ def test_accept_only_the_named_requirements(project: Path) -> None:
     with pytest.raises(SourceError, match="unknown requirement"):
         verify_project([project / "requirements"], plots=False, accept=True,
                        accept_ids=["NOPE"])
+
+
+def test_campaign_reruns_when_an_alternative_wind_profile_changes(
+        project: Path, cli: Cli, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(project)
+    winds = project / "analyses" / "winds.csv"
+    winds.write_text("h_m,v_ms\n0,0\n2000,-8\n17500,-8\n20000,0\n40000,0\n")
+    analysis = project / "analyses" / "vls1.yaml"
+    analysis.write_text(analysis.read_text().replace(
+        "    factor: {std: 0.3}\n",
+        "    factor: {std: 0.3}\n    profiles:\n"
+        "      - csv: {file: winds.csv, axis_column: h_m, speed_column: v_ms}\n"))
+    _, first, _ = cli("verify", "--no-plots")
+    assert "campaigns: 1 run, 0 from cache" in first
+    _, second, _ = cli("verify", "--no-plots")
+    assert "campaigns: 0 run, 1 from cache" in second
+    winds.write_text(winds.read_text().replace("-8", "-9"))
+    _, third, _ = cli("verify", "--no-plots")
+    assert "campaigns: 1 run, 0 from cache" in third
