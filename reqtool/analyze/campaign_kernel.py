@@ -1,7 +1,7 @@
 """The campaign's batched kernel: every sample of a chunk, its own grid, all cores.
 
 Per sample (numba ``prange``): fly the loop without saturation, loss of control or rate
-limit at wind factor 0 and 1 in one pass (``pitch_loop.simulate_dual_wind``: the two
+limit at wind factor 0 and 1 in one pass (``dual_flight.simulate_dual_wind``: the two
 flights share every grid read, and the sample's scale/offset of the dispersed columns is
 applied to each row as it is read, with the wind column taken from the sample's wind
 profile, one of the campaign's pre-interpolated profiles, so the shared grid is never
@@ -38,6 +38,7 @@ import numpy.typing as npt
 from numba import get_num_threads, njit, prange
 from numba.np.ufunc.parallel import get_thread_id  # numba.get_thread_id, not in numba.__all__
 
+from reqtool.physics import dual_flight as df
 from reqtool.physics import pitch_loop as pl
 
 FloatArray = npt.NDArray[np.float64]
@@ -74,13 +75,13 @@ def _sample(grid: FloatArray, wind: FloatArray, columns: IntArray, scales: Float
     for j in range(columns.size):  # the columns are distinct (one per dispersed input)
         scale[columns[j]] = scales[j]
         offset[columns[j]] = offsets[j]
-    st0, st1, last = pl.simulate_dual_wind(grid, wind, scale, offset, dt, n_steps, x0,
+    st0, st1, last = df.simulate_dual_wind(grid, wind, scale, offset, dt, n_steps, x0,
                                            actuator, omega, zeta, delay_steps, history,
                                            trace)
     critical = _INF
     for k in range(last + 1):
-        b0 = trace[k, pl.DUAL_BETA_0]
-        bw = trace[k, pl.DUAL_BETA_1] - b0
+        b0 = trace[k, df.DUAL_BETA_0]
+        bw = trace[k, df.DUAL_BETA_1] - b0
         if abs(b0) >= beta_max:
             critical = 0.0
             break
@@ -98,18 +99,18 @@ def _sample(grid: FloatArray, wind: FloatArray, columns: IntArray, scales: Float
     rate_fs = 0.0
     rate_critical = 0.0 if math.isfinite(critical) else math.nan
     for k in range(last + 1):
-        b0 = trace[k, pl.DUAL_BETA_0]
-        bw = trace[k, pl.DUAL_BETA_1] - b0
+        b0 = trace[k, df.DUAL_BETA_0]
+        bw = trace[k, df.DUAL_BETA_1] - b0
         beta = b0 + fs * bw
         if abs(beta) > max_beta:
             max_beta = abs(beta)
-        e0 = trace[k, pl.DUAL_ERROR_0]
-        error = e0 + fs * (trace[k, pl.DUAL_ERROR_1] - e0)
+        e0 = trace[k, df.DUAL_ERROR_0]
+        error = e0 + fs * (trace[k, df.DUAL_ERROR_1] - e0)
         if abs(error) > max_error:
             max_error = abs(error)
         if k > 0:
-            p0 = trace[k - 1, pl.DUAL_BETA_0]
-            pw = trace[k - 1, pl.DUAL_BETA_1] - p0
+            p0 = trace[k - 1, df.DUAL_BETA_0]
+            pw = trace[k - 1, df.DUAL_BETA_1] - p0
             rate = abs(beta - (p0 + fs * pw)) / dt
             if rate > rate_fs:
                 rate_fs = rate
@@ -153,7 +154,7 @@ def _campaign_batch(grid: FloatArray, winds: FloatArray, profiles: IntArray,
     scale = np.empty((threads, pl.N_COLUMNS))
     offset = np.empty((threads, pl.N_COLUMNS))
     history = np.zeros((threads, 2, max_delay + 1))
-    trace = np.empty((threads, n_steps + 1, pl.N_DUAL))
+    trace = np.empty((threads, n_steps + 1, df.N_DUAL))
     g = np.empty((threads, grid.shape[0], grid.shape[1]))  # pages touched only if needed
     for i in prange(n):
         t = get_thread_id()  # type: ignore[no-untyped-call]

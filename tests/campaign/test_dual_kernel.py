@@ -1,6 +1,6 @@
 """The campaign's one-pass dual kernel against the single-flight kernel it replaces.
 
-``pitch_loop.simulate_dual`` flies wind factors 0 and 1 together on a grid scaled on the fly;
+``dual_flight.simulate_dual`` flies wind factors 0 and 1 together on a grid scaled on the fly;
 it must give what two ``pitch_loop.simulate`` flights give on the sampled (copied, scaled)
 grid, and the campaign's saturated fallback what a direct saturated flight gives.
 """
@@ -17,6 +17,7 @@ import pytest
 
 from reqtool.analyze import campaign_kernel as ck
 from reqtool.analyze.campaign import CampaignPlan, campaign_plan, case_model, sample_inputs
+from reqtool.physics import dual_flight as df
 from reqtool.physics import pitch_loop as pl
 from tests.campaign.helpers import campaign_file
 
@@ -78,16 +79,16 @@ def test_dual_flight_equals_two_single_flights(tmp_path: Path, actuator: str) ->
             assert status == pl.STATUS_OK and last == model.n_steps
             flights.append(out)
         scale, offset = _full_rows(plan, index)
-        trace = np.full((model.n_steps + 1, pl.N_DUAL), np.nan)
+        trace = np.full((model.n_steps + 1, df.N_DUAL), np.nan)
         history = np.zeros((2, sampled.delay_steps + 1))
-        status_0, status_1, last = pl.simulate_dual(
+        status_0, status_1, last = df.simulate_dual(
             model.grid, scale, offset, model.dt, model.n_steps, model.x0, sampled.actuator,
             sampled.omega, sampled.zeta, sampled.delay_steps, history, trace)
         assert (status_0, status_1, last) == (pl.STATUS_OK, pl.STATUS_OK, model.n_steps)
-        _close(trace[:, pl.DUAL_BETA_0], flights[0][:, pl.OUT_BETA])
-        _close(trace[:, pl.DUAL_BETA_1], flights[1][:, pl.OUT_BETA])
-        _close(trace[:, pl.DUAL_ERROR_0], flights[0][:, pl.OUT_ERROR])
-        _close(trace[:, pl.DUAL_ERROR_1], flights[1][:, pl.OUT_ERROR])
+        _close(trace[:, df.DUAL_BETA_0], flights[0][:, pl.OUT_BETA])
+        _close(trace[:, df.DUAL_BETA_1], flights[1][:, pl.OUT_BETA])
+        _close(trace[:, df.DUAL_ERROR_0], flights[0][:, pl.OUT_ERROR])
+        _close(trace[:, df.DUAL_ERROR_1], flights[1][:, pl.OUT_ERROR])
 
 
 def test_dual_flight_stops_where_the_first_single_flight_blows_up(tmp_path: Path) -> None:
@@ -111,9 +112,9 @@ def test_dual_flight_stops_where_the_first_single_flight_blows_up(tmp_path: Path
                 out, True)
             singles.append((status, last, out))
         scale, offset = _full_rows(plan, index)
-        trace = np.empty((model.n_steps + 1, pl.N_DUAL))
+        trace = np.empty((model.n_steps + 1, df.N_DUAL))
         history = np.zeros((2, sampled.delay_steps + 1))
-        status_0, status_1, last = pl.simulate_dual(
+        status_0, status_1, last = df.simulate_dual(
             model.grid, scale, offset, model.dt, model.n_steps, model.x0, sampled.actuator,
             sampled.omega, sampled.zeta, sampled.delay_steps, history, trace)
         assert last == min(singles[0][1], singles[1][1])
@@ -121,10 +122,10 @@ def test_dual_flight_stops_where_the_first_single_flight_blows_up(tmp_path: Path
                                                             strict=True):
             assert status == (single_status if single_last == last else pl.STATUS_OK)
         blown += status_0 == pl.STATUS_BLOW_UP or status_1 == pl.STATUS_BLOW_UP
-        for column, (_, _, out), output in ((pl.DUAL_BETA_0, singles[0], pl.OUT_BETA),
-                                            (pl.DUAL_BETA_1, singles[1], pl.OUT_BETA),
-                                            (pl.DUAL_ERROR_0, singles[0], pl.OUT_ERROR),
-                                            (pl.DUAL_ERROR_1, singles[1], pl.OUT_ERROR)):
+        for column, (_, _, out), output in ((df.DUAL_BETA_0, singles[0], pl.OUT_BETA),
+                                            (df.DUAL_BETA_1, singles[1], pl.OUT_BETA),
+                                            (df.DUAL_ERROR_0, singles[0], pl.OUT_ERROR),
+                                            (df.DUAL_ERROR_1, singles[1], pl.OUT_ERROR)):
             finite = np.isfinite(out[:last + 1, output])
             _close(trace[:last + 1, column][finite], out[:last + 1, output][finite])
     assert 0 < blown < 12, "the sample should hold both runaway and sound runs"

@@ -28,6 +28,7 @@ from reqtool.analyze.campaign import (
 from reqtool.analyze.campaign_output import json_text, text_report
 from reqtool.analyze.campaign_stats import Sketch, level_name
 from reqtool.analyze.dispersions import sample_profiles, standard_normals
+from reqtool.physics import dual_flight as df
 from reqtool.physics import pitch_loop as pl
 from tests.analyze.helpers import vls1_data, write_variant
 from tests.campaign.test_dispersion_input import LOCATION, _error
@@ -105,12 +106,12 @@ def test_the_dual_kernel_reads_the_profile_as_the_grid_s_wind_column(tmp_path: P
     args = (model.dt, model.n_steps, model.x0, model.actuator, model.omega, model.zeta, 0)
 
     def dual(grid: np.ndarray, wind: np.ndarray | None) -> tuple[Any, np.ndarray]:
-        trace = np.empty((model.n_steps + 1, pl.N_DUAL))
+        trace = np.empty((model.n_steps + 1, df.N_DUAL))
         history = np.zeros((2, 1))
         if wind is None:
-            out = pl.simulate_dual(grid, scale, offset, *args, history, trace)
+            out = df.simulate_dual(grid, scale, offset, *args, history, trace)
         else:
-            out = pl.simulate_dual_wind(grid, wind, scale, offset, *args, history, trace)
+            out = df.simulate_dual_wind(grid, wind, scale, offset, *args, history, trace)
         return out, trace
 
     assert np.array_equal(plan.winds[0], model.grid[:, pl.WIND])
