@@ -12,6 +12,7 @@ Unreachable scheduler: ``CampaignError`` after ``CONNECT_TIMEOUT`` seconds.
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Callable
 from typing import Any
 
@@ -27,23 +28,47 @@ from reqtool.analyze.campaign import (
 from reqtool.analyze.campaign_stats import CampaignStats
 
 CONNECT_TIMEOUT = 5.0
+HANDSHAKE_GRACE = 2.0  # on top of the connect timeout: the whole attempt stays under 10 s
 RETRIES = 3
 
 ChunkFunction = Callable[[CampaignPlan, int, int, int], ChunkResult]
 
 
 def connect(address: str, timeout: float = CONNECT_TIMEOUT) -> Any:
-    """A ``dask.distributed.Client`` for ``address``, or CampaignError within ``timeout``."""
+    """A ``dask.distributed.Client`` for ``address``, or CampaignError within ``timeout``.
+
+    The connection is made in a daemon thread with a hard deadline: a server that accepts
+    the TCP connection but does not speak Dask's protocol would otherwise hang the
+    handshake forever.
+    """
     try:
         from dask.distributed import Client
     except ImportError:
         raise CampaignError("--scheduler needs Dask: pip install 'reqtool[dask]'") from None
-    try:
-        return Client(address, timeout=timeout)  # type: ignore[no-untyped-call]
-    except Exception as exc:  # refused, timed out, not a Dask scheduler at all, ...
+    outcome: dict[str, Any] = {}
+
+    def attempt() -> None:
+        try:
+            outcome["client"] = Client(address, timeout=timeout)  # type: ignore[no-untyped-call]
+        except BaseException as exc:  # refused, timed out, not a Dask scheduler at all, ...
+            outcome["error"] = exc
+
+    worker = threading.Thread(target=attempt, name="reqtool-dask-connect", daemon=True)
+    worker.start()
+    worker.join(timeout + HANDSHAKE_GRACE)
+    if "client" in outcome:
+        return outcome["client"]
+    error = outcome.get("error")
+    if error is None:
+        raise CampaignError(f"no Dask scheduler answered at {address} within "
+                            f"{timeout + HANDSHAKE_GRACE:g} s: something accepts connections "
+                            "there but does not speak the Dask protocol; check the address")
+    if isinstance(error, (TimeoutError, OSError)) or "Timed out" in str(error):
         raise CampaignError(f"cannot reach the Dask scheduler at {address} within "
-                            f"{timeout:g} s ({type(exc).__name__}: {exc}); check the address "
-                            "and that the scheduler is running") from None
+                            f"{timeout:g} s ({type(error).__name__}: {error}); check the "
+                            "address and that the scheduler is running")
+    raise CampaignError(f"the server at {address} did not answer as a Dask scheduler "
+                        f"({type(error).__name__}: {str(error)[:120]}); check the address")
 
 
 def run_on_dask(plan: CampaignPlan, runs: int, chunk: int, address: str, *,

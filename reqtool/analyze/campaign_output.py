@@ -17,7 +17,7 @@ SHOWN = {
                                  ("p50", "p90", "p99", "p99_7")),
     "slew_rate_at_wind_deg_s": ("max |dβ/dt| flown at the run's wind", " °/s",
                                 ("p50", "p90", "p99", "p99_7")),
-    "critical_wind_factor": ("critical wind factor (wind margin)", "",
+    "critical_wind_factor": ("critical wind factor (multiple of the design wind)", "",
                              ("p50", "p10", "p1", "p0_3")),
     "max_attitude_error_deg": ("max attitude error flown", "°",
                                ("p50", "p90", "p99", "p99_7")),

@@ -174,7 +174,8 @@ METRICS: dict[str, tuple[bool, str]] = {
     "slew_rate_at_wind_deg_s": (True, "max |dβ/dt| flown at the run's wind factor, "
                                       "saturated at β_max"),
     "critical_wind_factor": (False, "wind factor at which max |β| first reaches β_max "
-                                    "(step 4; the wind margin)"),
+                                    "(step 4: a multiple of the design wind profile, "
+                                    "not of the run's own wind)"),
     "max_attitude_error_deg": (True, "max |θ - θ_ref| flown at the run's wind factor"),
 }
 COUNTERS = ("lost_control", "saturated", "numerical_failures", "no_critical_factor")

@@ -148,7 +148,29 @@ def _parameter(spec: AnalysisSpec, loaded: LoadedYaml, name: str, item: Dispersi
     if relative and name == "actuator.delay" and nominal == 0.0:
         raise _fail(loaded, path, "actuator.delay is not given (zero): a relative spread of "
                     "zero is zero; give an absolute spread in s")
+    if name in _MUST_STAY_POSITIVE and nominal > 0:
+        share = _share_at_or_below_zero(item.distribution, value if not relative else
+                                        value * nominal, nominal)
+        if share > MAX_NON_PHYSICAL_SHARE:
+            raise _fail(loaded, path, f"this spread puts {name} at or below zero in "
+                        f"{100 * share:.3g} % of runs, a non-physical actuator; use a smaller "
+                        f"spread (at most {100 * MAX_NON_PHYSICAL_SHARE:g} % of runs may be "
+                        "clipped) or a uniform distribution inside (0, 2 × nominal)")
     return Parameter(name, item.distribution, relative, value, column, nominal)
+
+
+# Inputs for which zero or less is not a physical actuator (zero damping or delay is).
+_MUST_STAY_POSITIVE = ("actuator.beta_max", "actuator.bandwidth")
+MAX_NON_PHYSICAL_SHARE = 1e-3
+
+
+def _share_at_or_below_zero(distribution: str, spread: float, nominal: float) -> float:
+    """The fraction of samples the spread (absolute, in the input's unit) puts at <= 0."""
+    if spread <= 0:
+        return 0.0
+    if distribution == "normal":
+        return 0.5 * math.erfc(nominal / (spread * math.sqrt(2.0)))
+    return max(0.0, min(1.0, (spread - nominal) / (2.0 * spread)))
 
 
 def dispersion_plan(spec: AnalysisSpec, loaded: LoadedYaml,

@@ -121,9 +121,11 @@ def run_csv(result: AnalysisResult, run: Run) -> bytes:
     return text.getvalue().encode()
 
 
-def write_outputs(result: AnalysisResult, out_dir: Path, plots: bool = True) -> list[str]:
-    """CSV time series of every recorded run, plus SVG plots; returns the paths written."""
-    stem = Path(result.file).stem
+def write_outputs(result: AnalysisResult, out_dir: Path, plots: bool = True,
+                  suffix: str = "") -> list[str]:
+    """CSV time series of every recorded run, plus SVG plots; returns the paths written.
+    ``suffix`` keeps a campaign case's files apart from the nominal ones (``_case12``)."""
+    stem = Path(result.file).stem + suffix
     written: list[str] = []
     for name, run in result.runs.items():
         path = out_dir / f"{stem}_{name}.csv"

@@ -46,6 +46,9 @@ def run(args: argparse.Namespace) -> int:
             raise SourceError(args.path, "--case must be a run index >= 0")
         result, shown = run_case(args.path, args.case, args.seed)
     else:
+        if args.seed is not None:
+            raise SourceError(args.path, "--seed only applies with --case N (a campaign "
+                              "sample); drop it, or add --case")
         result = run_analysis(args.path)
     try:
         text = json_text(result, []) if args.format == "json" else steps_table(result)
@@ -53,7 +56,8 @@ def run(args: argparse.Namespace) -> int:
         raise SourceError(result.file, f"the analysis produced a non-finite result ({exc}); "
                           "check the coefficients and the simulation step") from None
     try:
-        files = write_outputs(result, Path(args.out), plots=not args.no_plots)
+        files = write_outputs(result, Path(args.out), plots=not args.no_plots,
+                              suffix="" if args.case is None else f"_case{args.case}")
     except OSError as exc:
         raise SourceError(args.out, f"cannot write outputs: {exc.strerror or exc}") from None
     if args.format == "json":

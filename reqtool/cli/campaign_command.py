@@ -18,7 +18,7 @@ def register(subparsers: Any) -> None:
         description="Disperse the inputs of an analysis file as its 'dispersions:' section "
                     "states, fly the pitch loop for every sample and report the "
                     "distributions (percentiles with 95 % confidence intervals) of max |β|, "
-                    "the required slew rate, the wind margin and the probability of loss "
+                    "the required slew rate, the critical wind factor and the probability of loss "
                     "of control, with the worst cases. Exit 0: done; 2: bad input or an "
                     "unreachable scheduler; 130: interrupted (partial statistics printed).")
     parser.add_argument("path", metavar="ANALYSIS", help="analysis file with 'dispersions:'")

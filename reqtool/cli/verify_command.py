@@ -92,8 +92,9 @@ def run(args: argparse.Namespace) -> int:
     if result.campaigns_run + result.campaigns_cached:
         print(f"campaigns: {result.campaigns_run} run, {result.campaigns_cached} from cache")
     levels = Counter(f.severity.label for f in findings)
-    print(f"findings: {levels['error']} errors, {levels['warning']} warnings, "
-          f"{levels['info']} info")
+    errors, warnings = levels["error"], levels["warning"]
+    print(f"findings: {errors} error{'s' * (errors != 1)}, {warnings} warning"
+          f"{'s' * (warnings != 1)}, {levels['info']} info")
     if accept:
         print(f"accepted: verification record written to {result.baseline.path.name}")
     for path in written:

@@ -14,7 +14,8 @@ from reqtool.report.report_data import ReportData, requirement_values, unit_of
 
 VERDICT_FILLS = {"verified": "DAFBE1", "failed": "FFEBE9", "suspect": "FFF8C5",
                  "not verified": "EAEEF2"}
-STATUS_FILLS = {"pass": "DAFBE1", "fail": "FFEBE9", "error": "FFEBE9", "pending": "EAEEF2"}
+STATUS_FILLS = {"pass": "DAFBE1", "accepted": "DAFBE1", "fail": "FFEBE9", "error": "FFEBE9",
+                "pending": "EAEEF2"}
 _FORMULA_STARTS = ("=", "+", "-", "@")
 
 
@@ -68,10 +69,10 @@ def render_xlsx(data: ReportData) -> bytes:
     result, matrix = data.result, data.matrix
     sheet("Requirements",
           ["id", "document", "file", "kind", "title", "text", "values (with units)",
-           "derived from", "verdict", "not verifiable because"],
+           "derived from", "verdict", "why not verified / suspect"],
           [[v.id, v.document, v.file, v.kind, v.title, v.text,
             requirement_values(v.entry.requirement if v.entry else None),
-            ", ".join(v.parents), v.verdict, "; ".join(v.problems)]
+            ", ".join(v.parents), v.verdict, "; ".join([*v.problems, *v.suspect_reasons])]
            for v in result.verdicts], fill_column=8)
     sheet("Documents",
           ["file", "document", "requirements", "β_max [deg]", "ω_SR [deg/s]", "D_P [Hz]"],

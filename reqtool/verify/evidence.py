@@ -123,7 +123,11 @@ def _columns(header: list[str], shown: str, line: int) -> dict[str, tuple[int, f
         name = match["name"].strip().lower().replace(" ", "_") if match else cell.strip()
         kind = {**FREQUENCY_RESPONSE, **STEP_RESPONSE}.get(name)
         if kind is not None and match is not None:
-            unit = match["unit"] or kind.canonical
+            if not match["unit"]:
+                raise SourceError(shown, f"column '{cell.strip()}' has no unit; write it in "
+                                  f"the header, e.g. '{name} [{kind.canonical}]'",
+                                  Position(line, offset))
+            unit = match["unit"]
             try:
                 factor = parse_quantity(f"1 {unit}", (kind,), minimum=None).value
             except QuantityError as exc:

@@ -118,6 +118,10 @@ def _verdict(file: str, document: str | None, entry: Entry, store: ArtifactStore
     if accepted is not None and not reasons and not problems and computed == "not verified" \
             and links and all(link.status in ("pending", "pass") for link in links):
         verdict = accepted.verdict  # a person accepted the inspection/review
+        for link in links:
+            if link.status == "pending":
+                link.status = "accepted"
+                link.detail = f"{link.method}: accepted (verified.json)"
     if reasons and links:
         verdict = "suspect"
     return RequirementVerdict(req.id, file, document, req.kind, req.title, req.text, verdict,

@@ -109,3 +109,16 @@ def test_output_dir_is_created(cli: Any, tmp_path: Path) -> None:
     status, _, _ = cli("analyze", str(VLS1), "--out", str(target), "--no-plots")
     assert status == 0 and (target / "vls1_nominal.csv").exists()
     shutil.rmtree(target)
+
+
+def test_case_outputs_do_not_overwrite_the_nominal_ones(cli: Any, tmp_path: Path) -> None:
+    from tests.campaign.helpers import campaign_file
+
+    path = campaign_file(tmp_path)
+    out = tmp_path / "out"
+    assert cli("analyze", str(path), "--out", str(out), "--no-plots")[0] == 0
+    assert cli("analyze", str(path), "--case", "3", "--out", str(out), "--no-plots")[0] == 0
+    names = sorted(p.name for p in out.iterdir())
+    assert "campaign_nominal.csv" in names and "campaign_case3_nominal.csv" in names
+    status, _, err = cli("analyze", str(path), "--seed", "2", "--no-plots", "--out", str(out))
+    assert status == 2 and "--seed only applies with --case" in err

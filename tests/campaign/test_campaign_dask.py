@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import contextlib
 import functools
+import socket
+import threading
 import time
 from collections.abc import Iterator
 from pathlib import Path
@@ -64,14 +67,46 @@ def test_cli_with_the_scheduler_from_the_environment(cli: Any, tmp_path: Path,
     assert a == b
 
 
-@pytest.mark.parametrize("address", ["tcp://127.0.0.1:9", "tcp://10.255.255.1:8786"])
-def test_unreachable_scheduler(cli: Any, tmp_path: Path, address: str) -> None:
+def test_unreachable_scheduler(cli: Any, tmp_path: Path) -> None:
+    address = "tcp://127.0.0.1:9"  # loopback, nothing listens: refused
     begin = time.perf_counter()
     status, _, err = cli("campaign", str(campaign_file(tmp_path)), "--runs", "10",
                          "--scheduler", address)
     assert time.perf_counter() - begin < 10
     assert status == 2
     assert err.startswith(f"reqtool: cannot reach the Dask scheduler at {address}")
+    assert len(err.strip().splitlines()) == 1
+
+
+def test_a_server_that_is_not_a_scheduler_does_not_hang(cli: Any, tmp_path: Path) -> None:
+    """A loopback listener that accepts connections and never answers (bounded: it only
+    accepts, for at most the test's duration)."""
+    listener = socket.socket()
+    listener.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+    listener.bind(("127.0.0.1", 0))
+    listener.listen(8)
+    listener.settimeout(15)
+    accepted: list[socket.socket] = []
+
+    def accept() -> None:
+        with contextlib.suppress(OSError):
+            for _ in range(8):
+                accepted.append(listener.accept()[0])
+
+    thread = threading.Thread(target=accept, daemon=True)
+    thread.start()
+    address = f"tcp://127.0.0.1:{listener.getsockname()[1]}"
+    try:
+        begin = time.perf_counter()
+        status, _, err = cli("campaign", str(campaign_file(tmp_path)), "--runs", "10",
+                             "--scheduler", address)
+        assert time.perf_counter() - begin < 10
+    finally:
+        listener.close()
+        for connection in accepted:
+            connection.close()
+    assert status == 2
+    assert "does not speak the Dask protocol" in err
     assert len(err.strip().splitlines()) == 1
 
 

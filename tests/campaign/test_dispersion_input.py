@@ -55,6 +55,21 @@ def test_a_negative_absolute_half_width(cli: Any, tmp_path: Path) -> None:
     assert "actuator.beta_max.half_width: negative half width" in message
 
 
+@pytest.mark.parametrize(("spread", "share"), [
+    ({"std": "200 %"}, "30.9 %"),
+    ({"distribution": "uniform", "half_width": "4 deg"}, "12.5 %"),  # beta_max 3 deg
+])
+def test_a_spread_that_makes_the_actuator_non_physical(cli: Any, tmp_path: Path,
+                                                         spread: dict[str, str],
+                                                         share: str) -> None:
+    path = campaign_file(tmp_path, _with(actuator={"beta_max": spread}))
+    message, _ = _error(cli, path)
+    assert f"puts actuator.beta_max at or below zero in {share} of runs" in message
+    ok = campaign_file(tmp_path, _with(actuator={"beta_max": {"std": "10 %"}}), "ok.yaml")
+    status, _, err = cli("campaign", str(ok), "--runs", "20")
+    assert status == 0, err
+
+
 def test_a_correlation_matrix_that_is_not_psd(cli: Any, tmp_path: Path) -> None:
     data = _with(correlation={
         "names": ["vehicle.mu_alpha", "vehicle.Z_alpha", "vehicle.mu_beta"],

@@ -97,7 +97,7 @@ def test_dual_flight_stops_where_the_first_single_flight_blows_up(tmp_path: Path
     spec = {"model": "second_order", "beta_max": "3 deg", "bandwidth": "40 Hz",
             "damping": 0.7, "delay": "0.02 s"}
     dispersions = {"seed": 5, "wind": {"factor": {"std": 1.0}},
-                   "actuator": {"bandwidth": {"std": "50 %"}}}
+                   "actuator": {"bandwidth": {"distribution": "uniform", "half_width": "50 %"}}}
     plan = campaign_plan(campaign_file(tmp_path, dispersions, actuator=spec))
     model = plan.model
     blown = 0

@@ -76,6 +76,7 @@ def test_step_response_of_an_underdamped_second_order_system(tmp_path: Path) -> 
     ("time [s],command [deg],position [deg]\n0,1,0\n0.1,1,x\n", (3, 7), "'x' is not a finite"),
     ("time [s],command [deg],position [deg]\n0,1,0\n0.1,1\n", (3, 6), "no 'position' value"),
     ("time [parsec],command [deg],position [deg]\n0,1,0\n", (1, 1), "unknown unit"),
+    ("time [s],command [deg],position\n0,1,0\n", (1, 24), "'position' has no unit"),
     ("frequency [Hz],amplitude [deg],gain [dB],phase [deg]\n1,1,nan,0\n", (2, 5), "not a finite"),
 ])
 def test_bad_evidence_names_file_line_and_column(tmp_path: Path, text: str,

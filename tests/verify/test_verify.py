@@ -76,6 +76,9 @@ def test_suspect_until_accepted_again(project: Path) -> None:
     record = json.loads((project / "verified.json").read_text())
     assert record["requirements"]["VLS-TVC-6"]["verdict"] == "verified"  # inspection accepted
     assert verdicts(project)["VLS-TVC-6"] == "verified"
+    accepted = verify_project([project / "requirements"], plots=False)
+    [sign_off] = next(v for v in accepted.verdicts if v.id == "VLS-TVC-6").links
+    assert sign_off.status == "accepted"  # shown as such in the matrix, not "pending"
     # the evidence changes: every requirement it verifies turns suspect
     step = project / "evidence" / "vls1_step_3deg.csv"
     step.write_text(step.read_text() + "3.001,3,2.985\n")
