@@ -97,12 +97,14 @@ def _combine(links: list[LinkOutcome]) -> str:
 
 def _verdict(file: str, document: str | None, entry: Entry, store: ArtifactStore,
              baseline: Baseline, config: CheckConfig, findings: list[Finding],
-             problems: list[str]) -> RequirementVerdict:
+             problems: list[str], reported: set[tuple[str, str]]) -> RequirementVerdict:
     """Evaluate one valid requirement's links into its verdict."""
     req = entry.requirement
     links = [evaluate_link(entry, i, link, store) for i, link in enumerate(req.verified_by)]
     for link in links:
-        if link.status == "error" and link.error_code is not None:
+        key = (link.error_code or "", link.detail)
+        if link.status == "error" and link.error_code is not None and key not in reported:
+            reported.add(key)  # an artifact that fails is reported once, not per link
             level = config.severity(link.error_code, RULES[link.error_code].severity)
             if level is not None:
                 findings.append(Finding(link.error_code, level, file, link.detail,
@@ -144,6 +146,7 @@ def verify_project(paths: Sequence[str | Path] | None = None, *,
     baseline = Baseline.read(root / BASELINE_NAME, BASELINE_NAME)
     findings: list[Finding] = []
     verdicts: list[RequirementVerdict] = []
+    reported: set[tuple[str, str]] = set()
     errors: dict[tuple[str, str], list[Finding]] = {}
     for finding in check.findings:
         if finding.requirement and finding.severity.label == "error":
@@ -161,7 +164,7 @@ def verify_project(paths: Sequence[str | Path] | None = None, *,
                     problems=problems or ["the requirement does not validate"]))
                 continue
             verdicts.append(_verdict(doc.file, doc.title, entry, store, baseline, config,
-                                     findings, problems))
+                                     findings, problems, reported))
     _link_children(verdicts)
     result = VerificationResult(check, verdicts, store.analyses, store.evidence, findings,
                                 baseline, store.ran, store.reused, store.campaigns,

@@ -154,7 +154,8 @@ def test_broken_analysis_is_reported_with_its_own_location(project: Path) -> Non
     analysis.write_text(analysis.read_text() + "\nunexpected_key: 1\n")
     result = verify_project([project / "requirements"], plots=False)
     findings = [f for f in result.findings if f.rule == "invalid-artifact"]
-    assert findings and "analyses/vls1.yaml:" in findings[0].message
+    assert len(findings) == 1  # reported once, though five links name the file
+    assert "analyses/vls1.yaml:" in findings[0].message
     assert all(v.verdict != "verified" for v in result.verdicts
                if any(link.artifact == "analyses/vls1.yaml" for link in v.links))
 
