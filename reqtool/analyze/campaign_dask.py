@@ -4,9 +4,10 @@ The plan (the pre-interpolated grid and the dispersions, about 1 MB) is scattere
 every worker; each chunk is one task whose key is (campaign token, chunk index), so a
 resubmitted or retried chunk is the same task. A worker that dies mid-chunk makes the
 scheduler run the chunk again elsewhere (``retries`` on top of Dask's own rescheduling);
-the client merges each chunk index once, so nothing is counted twice. A chunk of 1000 runs
-is about a second of work against a few milliseconds of task overhead and a ~0.3 MB result
-(the fixed-size sketches, plus ~0.3 MB per wind profile drawn from): well under 5 %.
+the client merges each chunk index once, so nothing is counted twice. A chunk of 2500 runs
+is about a third of a second of kernel work against a few milliseconds of task overhead and
+a ~0.3 MB result (the fixed-size sketches, plus ~0.3 MB per wind profile drawn from):
+measured 1.2 % overhead over the local run (benchmarks/bench_campaign_dask.py).
 Unreachable scheduler: ``CampaignError`` after ``CONNECT_TIMEOUT`` seconds.
 """
 
