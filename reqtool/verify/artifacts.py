@@ -5,9 +5,10 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 from reqtool import __version__
 from reqtool.atomic_write import write_atomic
@@ -15,6 +16,8 @@ from reqtool.load.diagnostics import SourceError
 from reqtool.verify.baseline import file_fingerprint
 from reqtool.verify.campaign_results import CampaignRecord, distributions, flatten
 from reqtool.verify.evidence import Evidence, read_evidence
+
+T = TypeVar("T")
 
 ANALYSIS_SUFFIXES = (".yaml", ".yml")
 EVIDENCE_SUFFIXES = (".csv",)
@@ -120,52 +123,46 @@ class ArtifactStore:
             name = self._relative[path] = path.relative_to(self._root).as_posix()
         return name
 
+    def _once(self, table: dict[str, T], key: str, compute: Callable[[], T],
+              failure: str | None = None) -> T:
+        """``table[key]``, computed on first use; a failure is remembered and re-raised."""
+        failure = failure or key
+        if failure in self.failed:
+            raise self.failed[failure]
+        if key not in table:
+            try:
+                table[key] = compute()
+            except SourceError as exc:
+                self.failed[failure] = exc
+                raise
+        return table[key]
+
     def analysis(self, path: Path) -> AnalysisRecord:
         key = self.relative(path)
-        if key in self.failed:
-            raise self.failed[key]
-        if key not in self.analyses:
-            try:
-                self.analyses[key] = self._cached(path, key) or self._run(path, key)
-            except SourceError as exc:
-                self.failed[key] = exc
-                raise
-        return self.analyses[key]
+        return self._once(self.analyses, key,
+                          lambda: self._cached(path, key) or self._run(path, key))
 
     def evidence_file(self, path: Path) -> Evidence:
         key = self.relative(path)
-        if key in self.failed:
-            raise self.failed[key]
-        if key not in self.evidence:
-            try:
-                self.evidence[key] = read_evidence(path, key)
-            except SourceError as exc:
-                self.failed[key] = exc
-                raise
-        return self.evidence[key]
+        return self._once(self.evidence, key, lambda: read_evidence(path, key))
 
     def campaign(self, path: Path, inputs: dict[str, str]) -> CampaignRecord:
         """The campaign of an analysis file (its ``dispersions:``), run once and cached by
         the same fingerprint as the analysis (``inputs``: the analysis's input files)."""
         key = self.relative(path)
-        failed = self.failed.get(f"campaign:{key}")
-        if failed is not None:
-            raise failed
-        if key in self.campaigns:
-            return self.campaigns[key]
+        return self._once(self.campaigns, key, lambda: self._campaign(path, key, inputs),
+                          failure=f"campaign:{key}")
+
+    def _campaign(self, path: Path, key: str, inputs: dict[str, str]) -> CampaignRecord:
         cache = self._cache_path(path, "campaign", inputs)
         try:
             record = CampaignRecord.from_json(json.loads(cache.read_text(encoding="utf-8")))
-            self.campaigns_reused += 1
         except (OSError, ValueError, KeyError, TypeError):
-            try:
-                record = self._run_campaign(path, key)
-            except SourceError as exc:
-                self.failed[f"campaign:{key}"] = exc
-                raise
+            record = self._run_campaign(path, key)
             write_atomic(cache, json.dumps(record.to_json(), sort_keys=True) + "\n")
             self.campaigns_ran += 1
-        self.campaigns[key] = record
+            return record
+        self.campaigns_reused += 1
         return record
 
     def _run_campaign(self, path: Path, key: str) -> CampaignRecord:
