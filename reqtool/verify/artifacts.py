@@ -13,7 +13,7 @@ from typing import Any, TypeVar
 from reqtool import __version__
 from reqtool.atomic_write import write_atomic
 from reqtool.load.diagnostics import SourceError
-from reqtool.verify.baseline import file_fingerprint
+from reqtool.verify.baseline import file_fingerprint, input_fingerprint
 from reqtool.verify.campaign_results import CampaignRecord, distributions, flatten
 from reqtool.verify.evidence import Evidence, read_evidence
 
@@ -113,7 +113,7 @@ class ArtifactStore:
         """sha256 of a file, computed once per run."""
         digest = self._fingerprints.get(path)
         if digest is None:
-            digest = self._fingerprints[path] = file_fingerprint(path)
+            digest = self._fingerprints[path] = input_fingerprint(path)
         return digest
 
     def relative(self, path: Path) -> str:
@@ -185,7 +185,7 @@ class ArtifactStore:
         import hashlib
 
         digest = hashlib.sha256(f"{__version__}\0{self.relative(path)}\0".encode())
-        digest.update(path.read_bytes())
+        digest.update(input_fingerprint(path).encode())
         for name, fingerprint in sorted((inputs or {}).items()):
             digest.update(f"\0{name}\0{fingerprint}".encode())
         return self.cache_dir / f"{kind}-{digest.hexdigest()[:32]}.json"
@@ -200,7 +200,7 @@ class ArtifactStore:
             inputs = dict(data["inputs"])
             for name, digest in inputs.items():
                 dependency = self.root / name
-                if not dependency.is_file() or file_fingerprint(dependency) != digest:
+                if not dependency.is_file() or input_fingerprint(dependency) != digest:
                     return None
             record = AnalysisRecord(key, str(data["title"]), str(data["fingerprint"]),
                                     dict(data["steps"]), inputs, dict(data.get("plots", {})),
@@ -216,7 +216,7 @@ class ArtifactStore:
         from reqtool.analyze import load_analysis, run_analysis
 
         analysis = load_analysis(path, key)
-        inputs = {key: file_fingerprint(path)}
+        inputs = {key: input_fingerprint(path)}
         profiles = [analysis.spec.wind.profile]
         dispersions = analysis.spec.dispersions
         if dispersions is not None and dispersions.wind is not None:

@@ -30,6 +30,18 @@ def file_fingerprint(path: Path) -> str:
     return digest.hexdigest()
 
 
+def input_fingerprint(path: Path) -> str:
+    """The fingerprint of a verification input: for YAML (an analysis file), of its data,
+    so that comments, key order and quoting do not count; for anything else, of its bytes."""
+    if path.suffix not in (".yaml", ".yml"):
+        return file_fingerprint(path)
+    from reqtool.load.yaml_reader import read_yaml
+
+    data = read_yaml(path, display=path.name).data
+    text = json.dumps(data, sort_keys=True, ensure_ascii=False, default=str)
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
 def requirement_fingerprint(model: Any) -> str:
     """sha256 of the requirement's validated content (formatting and comments excluded)."""
     text = json.dumps(model.model_dump(mode="json"), sort_keys=True, ensure_ascii=False)

@@ -64,10 +64,14 @@ def test_second_run_recomputes_nothing_and_says_so(project: Path, cli: Cli,
     _, third, _ = cli("verify", "--no-plots")
     assert "analyses: 0 run, 1 from cache" in third  # evidence is not an analysis input
     analysis = project / "analyses" / "vls1.yaml"
-    analysis.write_text(analysis.read_text() + "\n# edited\n")
+    analysis.write_text("# a comment changes no result\n" + analysis.read_text())
     _, fourth, _ = cli("verify", "--no-plots")
-    assert "analyses: 1 run, 0 from cache" in fourth
-    assert "campaigns: 1 run, 0 from cache" in fourth
+    assert "analyses: 0 run, 1 from cache" in fourth and "campaigns: 0 run" in fourth
+    analysis.write_text(analysis.read_text().replace("attitude_error_limit: 5 deg",
+                                                     "attitude_error_limit: 6 deg"))
+    _, fifth, _ = cli("verify", "--no-plots")
+    assert "analyses: 1 run, 0 from cache" in fifth
+    assert "campaigns: 1 run, 0 from cache" in fifth
 
 
 def test_suspect_until_accepted_again(project: Path) -> None:
@@ -79,6 +83,10 @@ def test_suspect_until_accepted_again(project: Path) -> None:
     accepted = verify_project([project / "requirements"], plots=False)
     [sign_off] = next(v for v in accepted.verdicts if v.id == "VLS-TVC-6").links
     assert sign_off.status == "accepted"  # shown as such in the matrix, not "pending"
+    # reformatting the analysis file (a comment, quoting) changes no input: nothing suspect
+    analysis = project / "analyses" / "vls1.yaml"
+    analysis.write_text("# reviewed 2026-12-14\n" + analysis.read_text())
+    assert "suspect" not in verdicts(project).values()
     # the evidence changes: every requirement it verifies turns suspect
     step = project / "evidence" / "vls1_step_3deg.csv"
     step.write_text(step.read_text() + "3.001,3,2.985\n")
