@@ -21,10 +21,19 @@ _TITLES = {"nominal": "no wind", "wind": "wind × {f:g}", "critical": "critical 
            "loss": "loss-of-control factor {f:.3g}"}
 
 
-def _svg(figure: Any) -> bytes:
-    buffer = io.BytesIO()
-    figure.savefig(buffer, format="svg", metadata={"Date": None})
+def svg_text(figure: Any, salt: str = "reqtool") -> str:
+    """The figure as SVG that is the same bytes for the same figure: no date, and element
+    ids hashed with a fixed salt (matplotlib's default salt is random per process)."""
+    import matplotlib
+
+    buffer = io.StringIO()
+    with matplotlib.rc_context({"svg.hashsalt": salt}):
+        figure.savefig(buffer, format="svg", metadata={"Date": None})
     return buffer.getvalue()
+
+
+def _svg(figure: Any) -> bytes:
+    return svg_text(figure).encode("utf-8")
 
 
 def render_plots(result: AnalysisResult) -> dict[str, bytes]:

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import io
-
 from reqtool.verify.campaign_results import CampaignRecord
 from reqtool.verify.criteria import result_kind
 
@@ -13,11 +11,9 @@ def campaign_svgs(record: CampaignRecord) -> dict[str, str]:
     import matplotlib
 
     matplotlib.use("Agg")
-    from matplotlib import rcParams
     from matplotlib.figure import Figure
 
-    rcParams["svg.hashsalt"] = "reqtool-campaign"
-    rcParams["svg.fonttype"] = "none"
+    from reqtool.analyze.plots import svg_text
     plots: dict[str, str] = {}
     for dist in record.distributions:
         kind = result_kind(dist.metric)
@@ -44,7 +40,6 @@ def campaign_svgs(record: CampaignRecord) -> dict[str, str]:
             axes.grid(alpha=0.3)
         figure.suptitle(dist.description, fontsize=9)
         figure.tight_layout()
-        buffer = io.StringIO()
-        figure.savefig(buffer, format="svg", metadata={"Date": None})
-        plots[dist.metric] = buffer.getvalue()
+        with matplotlib.rc_context({"svg.fonttype": "none"}):
+            plots[dist.metric] = svg_text(figure, "reqtool-campaign")
     return plots

@@ -7,7 +7,6 @@ its duty-cycle points and its design point D_P (Eq. 4).
 
 from __future__ import annotations
 
-import io
 from collections.abc import Sequence
 from typing import Any
 
@@ -17,13 +16,12 @@ from reqtool.physics import envelope as eq
 
 def envelope_svg(documents: Sequence[DocumentSummary], title: str | None = None) -> str:
     """SVG text of the working envelopes of ``documents`` (those with β_max and ω_SR)."""
-    from matplotlib import rcParams
+    import matplotlib
 
-    rcParams["svg.hashsalt"] = "reqtool-envelope"
-    rcParams["svg.fonttype"] = "none"
-    buffer = io.StringIO()
-    envelope_figure(documents, title).savefig(buffer, format="svg", metadata={"Date": None})
-    return buffer.getvalue()
+    from reqtool.analyze.plots import svg_text
+
+    with matplotlib.rc_context({"svg.fonttype": "none"}):
+        return svg_text(envelope_figure(documents, title), "reqtool-envelope")
 
 
 def envelope_figure(documents: Sequence[DocumentSummary], title: str | None = None) -> Any:

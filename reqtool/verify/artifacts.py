@@ -4,7 +4,6 @@ evidence files (read once per run), resolved strictly inside the project folder.
 from __future__ import annotations
 
 import json
-import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -69,11 +68,6 @@ class AnalysisRecord:
 
     def numeric_names(self) -> list[str]:
         return sorted(k for k in self.steps if self.value(k) is not None)
-
-
-def _finite(steps: dict[str, Any]) -> dict[str, Any]:
-    return {k: (None if isinstance(v, float) and not math.isfinite(v) else v)
-            for k, v in steps.items()}
 
 
 class ArtifactStore:
@@ -214,6 +208,7 @@ class ArtifactStore:
 
     def _run(self, path: Path, key: str) -> AnalysisRecord:
         from reqtool.analyze import load_analysis, run_analysis
+        from reqtool.analyze.campaign_output import finite_json
 
         analysis = load_analysis(path, key)
         inputs = {key: input_fingerprint(path)}
@@ -238,7 +233,7 @@ class ArtifactStore:
 
             plots = {name: svg.decode("utf-8") for name, svg in render_plots(result).items()}
         record = AnalysisRecord(key, result.title, result.fingerprint,
-                                _finite(result.steps_dict()), inputs, plots)
+                                finite_json(result.steps_dict()), inputs, plots)
         payload = {"reqtool": __version__, "file": key, "title": record.title,
                    "fingerprint": record.fingerprint, "inputs": inputs,
                    "steps": record.steps, "plots": plots}

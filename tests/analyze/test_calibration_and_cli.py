@@ -122,3 +122,21 @@ def test_case_outputs_do_not_overwrite_the_nominal_ones(cli: Any, tmp_path: Path
     assert "campaign_nominal.csv" in names and "campaign_case3_nominal.csv" in names
     status, _, err = cli("analyze", str(path), "--seed", "2", "--no-plots", "--out", str(out))
     assert status == 2 and "--seed only applies with --case" in err
+
+
+def test_plots_are_the_same_bytes_in_two_processes(tmp_path: Path) -> None:
+    """matplotlib salts SVG ids randomly per process unless told otherwise; the report
+    embeds these plots and promises byte-identical output for the same inputs."""
+    import subprocess
+    import sys
+
+    from tests.analyze.helpers import VLS1
+
+    code = ("import hashlib, sys\n"
+            "from reqtool.analyze import run_analysis\n"
+            "from reqtool.analyze.plots import render_plots\n"
+            "plots = render_plots(run_analysis(sys.argv[1]))\n"
+            "print(hashlib.sha256(b''.join(plots[k] for k in sorted(plots))).hexdigest())\n")
+    digests = {subprocess.run([sys.executable, "-c", code, str(VLS1)], capture_output=True,
+                              text=True, timeout=300, check=True).stdout for _ in range(2)}
+    assert len(digests) == 1
