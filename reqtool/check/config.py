@@ -14,6 +14,7 @@ bandwidth-exceeds-slew-rate = "warning"
 
 from __future__ import annotations
 
+import fnmatch
 import re
 import tomllib
 from dataclasses import dataclass, field
@@ -63,6 +64,40 @@ class CheckConfig:
     def severity(self, rule: str, default: Severity) -> Severity | None:
         """The severity of ``rule`` here, or None when it is switched off."""
         return self.levels.get(rule, default)
+
+
+def git_root(start: Path) -> Path | None:
+    """The work tree of the git repository holding ``start`` (a ``.git`` folder, or the
+    ``.git`` file of a worktree or submodule), or None outside any."""
+    here = start.resolve()
+    for folder in (here, *here.parents):
+        if (folder / ".git").exists():
+            return folder
+    return None
+
+
+def project_root(config: CheckConfig, near: Path | None = None) -> Path:
+    """The folder that report paths are relative to, whatever the current folder: the config
+    file's folder; without a config, the git root above ``near`` (a checked file), else the
+    folder the run was rooted at."""
+    if config.file is not None:
+        return config.root
+    return git_root(near if near is not None else config.root) or config.root
+
+
+def is_project_document(config: CheckConfig, path: Path) -> bool:
+    """Whether ``path`` is one of the project's documents: inside one of the config's
+    ``paths`` and matching none of its ``exclude`` patterns (which are relative to the
+    project root). Used to filter the files a pre-commit hook is given."""
+    resolved = path.resolve()
+    try:
+        relative = resolved.relative_to(config.root).as_posix()
+    except ValueError:
+        return False
+    bases = [(config.root / entry).resolve() for entry in config.paths]
+    if not any(resolved == base or base in resolved.parents for base in bases):
+        return False
+    return not any(fnmatch.fnmatch(relative, pattern) for pattern in config.exclude)
 
 
 def find_config(start: Path) -> Path | None:

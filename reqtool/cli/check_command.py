@@ -5,7 +5,10 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from reqtool.check.runner import CheckResult
 
 FORMATS = ("text", "json", "sarif", "junit")
 
@@ -29,6 +32,10 @@ def register(subparsers: Any) -> None:
                         help="colour text output (default: auto, on a terminal)")
     parser.add_argument("-q", "--quiet", action="store_true",
                         help="text output: hide info findings")
+    parser.add_argument("--in-project", action="store_true",
+                        help="check only those PATHs that are project documents (inside the "
+                             "config's `paths`, not `exclude`d) and skip the rest; for "
+                             "pre-commit, which passes every changed YAML file")
     parser.add_argument("--fix", action="store_true",
                         help="apply safe, mechanical fixes in place (unit spellings: "
                              "'15 degrees/sec' -> '15 deg/s'), then check")
@@ -64,7 +71,10 @@ def run(args: argparse.Namespace) -> int:
             if args.fix:
                 print(f"{fixes.display}: fixed {len(fixes.fixes)} unit spelling(s)",
                       file=sys.stderr)
-    result = check_paths(args.paths or None, config_file=args.config)
+    if args.in_project and args.paths:
+        result = _check_project_documents(args.paths, args.config)
+    else:
+        result = check_paths(args.paths or None, config_file=args.config)
     for error in result.errors:
         print(str(error), file=sys.stderr)
     colour = args.output is None and use_colour(args.color, sys.stdout)
@@ -74,3 +84,18 @@ def run(args: argparse.Namespace) -> int:
     else:
         sys.stdout.write(text)
     return result.exit_status
+
+
+def _check_project_documents(paths: list[str], config_file: str | None) -> CheckResult:
+    """``--in-project``: the given files that are project documents, checked together (none:
+    an empty, passing result)."""
+    from pathlib import Path
+
+    from reqtool.check.config import is_project_document
+    from reqtool.check.runner import CheckResult, check_paths, resolve_config
+
+    config = resolve_config(paths, config_file)
+    documents = [p for p in paths if is_project_document(config, Path(p))]
+    if not documents:
+        return CheckResult(config)
+    return check_paths(documents, config=config)

@@ -78,6 +78,8 @@ class LoadedDocument:
     findings: list[Finding] = field(default_factory=list)
     items: int = 0  # requirements written, valid or not
     foreign: bool = False  # YAML that is not a requirement document (an analysis file, ...)
+    document_position: Position | None = None  # of the 'document:' key, where document-level
+    # findings are shown by formats that need a line (SARIF)
 
 
 def load_document(path: Path | str, display: str | None = None) -> LoadedDocument:
@@ -109,6 +111,7 @@ def build_document(loaded: LoadedYaml) -> LoadedDocument:
         return doc
     header = {k: v for k, v in data.items() if k != "requirements"}
     doc = LoadedDocument(name, _text(data.get("document")), _text(data.get("source")))
+    doc.document_position = loaded.positions.get(("document",))
     try:
         DocumentHeader.model_validate(header)
     except ValidationError as exc:

@@ -1,4 +1,9 @@
-"""JUnit XML check output: a test suite per document, a test case per requirement."""
+"""JUnit XML check output: a test suite per document, a test case per requirement.
+
+It validates against the JUnit schema of Jenkins' xUnit plugin (``tests/data/junit-10.xsd``),
+which has no ``file`` or ``line`` on a test case: the document is the suite's ``file``, and
+the line of each finding starts its failure or output text (``file:line:column: ...``).
+"""
 
 from __future__ import annotations
 
@@ -12,11 +17,8 @@ from reqtool.report.findings.text import format_finding
 DOCUMENT_CASE = "(document)"
 
 
-def _case(suite: ET.Element, file: str, name: str, line: int | None,
-          findings: list[Finding]) -> tuple[int, int]:
-    case = ET.SubElement(suite, "testcase", classname=file, name=name, file=file)
-    if line is not None:
-        case.set("line", str(line))
+def _case(suite: ET.Element, file: str, name: str, findings: list[Finding]) -> tuple[int, int]:
+    case = ET.SubElement(suite, "testcase", classname=file, name=name)
     errors = [f for f in findings if f.severity is Severity.ERROR]
     others = [f for f in findings if f.severity is not Severity.ERROR]
     for finding in errors:
@@ -34,17 +36,17 @@ def to_element(result: CheckResult) -> ET.Element:
     for finding in result.findings:
         by_file.setdefault(finding.file, []).append(finding)
     for doc in result.loaded:
-        suite = ET.SubElement(root, "testsuite", name=doc.file)
+        suite = ET.SubElement(root, "testsuite", name=doc.file, file=doc.file)
         findings = by_file.get(doc.file, [])
         tests = failures = 0
         names = []
         for decl in doc.ids:
             names.append(decl.id)
             mine = [f for f in findings if f.requirement == decl.id and decl.file == f.file]
-            t, f = _case(suite, doc.file, decl.id, decl.position.line, mine)
+            t, f = _case(suite, doc.file, decl.id, mine)
             tests, failures = tests + t, failures + f
         rest = [f for f in findings if f.requirement not in names]
-        t, f = _case(suite, doc.file, DOCUMENT_CASE, None, rest)
+        t, f = _case(suite, doc.file, DOCUMENT_CASE, rest)
         tests, failures = tests + t, failures + f
         suite.set("tests", str(tests))
         suite.set("failures", str(failures))
