@@ -1,10 +1,12 @@
-"""CI integrations: ``--format sarif`` is valid against the official SARIF 2.1.0 schema, and
-``--format junit`` has the JUnit XML structure that CI dashboards read.
+"""CI integrations: ``--format sarif`` is valid against the official SARIF 2.1.0 schema and
+passes the checks GitHub code scanning's ingestion applies (``github_sarif_rules``, restated
+from microsoft/sarif-sdk); ``--format junit`` validates against the JUnit XSD of Jenkins' xUnit
+plugin and has the counts that CI dashboards read.
 
 The SARIF schema in ``tests/data`` is the OASIS one, unmodified (see ``tests/data/README.md``).
 It declares JSON Schema draft-04, so the validator of that draft is used, with the ``uri`` and
 ``uri-reference`` formats checked against RFC 3986 (jsonschema checks them only when optional
-packages are installed).
+packages are installed). The JUnit XSD is validated with lxml (libxml2's XML Schema 1.0).
 """
 
 from __future__ import annotations
@@ -20,12 +22,16 @@ from typing import Any
 
 import jsonschema
 import pytest
+from lxml import etree
 
 from tests.conftest import REQUIREMENTS, ROOT
+from tests.docs.github_sarif_rules import GH1004_LIMITS, github_problems
 
 Cli = Callable[..., tuple[int, str, str]]
 SCHEMA_FILE = ROOT / "tests" / "data" / "sarif-schema-2.1.0.json"
 SCHEMA_SHA256 = "ddddcccbf95c7c50c037b5b07eff4140556278ca574ff374db46786b5fce7949"
+JUNIT_XSD = ROOT / "tests" / "data" / "junit-10.xsd"
+JUNIT_XSD_SHA256 = "a1a816f58d1bf95ebabf371994df0b9246dee66ea9572fbec4f9296f1b2c0ff6"
 
 # RFC 3986, Appendix A: the characters a URI may hold, and the shape of a scheme.
 _URI_CHARS = re.compile(r"^(?:[A-Za-z0-9\-._~:/?#\[\]@!$&'()*+,;=]|%[0-9A-Fa-f]{2})*$")
@@ -127,6 +133,62 @@ def test_sarif_with_unreadable_files_is_valid(sarif_validator: jsonschema.protoc
     assert "requirements/duty%20cycle%20%232.yaml" in uris
 
 
+# ------------------------------------------------------------------ GitHub code scanning rules
+
+def test_sarif_passes_github_ingestion_rules(cli: Cli, tmp_path: Path,
+                                             monkeypatch: pytest.MonkeyPatch) -> None:
+    _, out, _ = cli("check", "--format", "sarif", str(REQUIREMENTS))
+    data = json.loads(out)
+    assert len(data["runs"][0]["results"]) == 17  # the 17 of the issue, 12 of them document-level
+    assert github_problems(data) == []
+    unreadable_project(tmp_path)
+    monkeypatch.chdir(tmp_path)
+    _, out, _ = cli("check", "--format", "sarif", "requirements")
+    assert github_problems(json.loads(out)) == []
+
+
+def _mutated(text: str, change: Callable[[Any], None]) -> Any:
+    data = json.loads(text)
+    change(data)
+    return data
+
+
+def test_the_github_rules_reject_what_github_rejects(cli: Cli) -> None:
+    """Each rule restated from sarif-sdk fires on the defect it names, so a pass above means
+    something. The first case is the output before issue 12: document-level results without a
+    region."""
+    _, out, _ = cli("check", "--format", "sarif", str(REQUIREMENTS / "ariane5.yaml"))
+    run = lambda d: d["runs"][0]  # noqa: E731
+    result = lambda d: run(d)["results"][0]  # noqa: E731
+    physical = lambda d: result(d)["locations"][0]["physicalLocation"]  # noqa: E731
+    cases: dict[str, Callable[[Any], None]] = {
+        "GH1003": lambda d: physical(d).pop("region"),
+        "GH1001": lambda d: result(d).pop("locations"),
+        "GH1002": lambda d: result(d).update(codeFlows=[{"threadFlows": [{"locations": [
+            {"index": 0}]}]}]),
+        "GH1004": lambda d: run(d).update(results=[result(d)] * (GH1004_LIMITS["results"] + 1)),
+        "GH1005": lambda d: physical(d)["artifactLocation"].update(
+            uri="https://example.org/ariane5.yaml"),
+        "GH1006": lambda d: physical(d)["artifactLocation"].update(
+            uri="file:///elsewhere/ariane5.yaml"),
+        "GH1007": lambda d: result(d)["message"].update(text=""),
+        "GH1011": lambda d: d.update({"$schema": "https://schemastore.azurewebsites.net/"
+                                                 "schemas/json/sarif-2.1.0-rtm.4.json"}),
+        "GH1013": lambda d: d.update(version="2.0.0"),
+        "GH1014": lambda d: run(d).pop("results"),
+        "GH1015": lambda d: result(d).update(locations=[]),
+        "GH1016": lambda d: result(d)["locations"][0].pop("physicalLocation"),
+        "GH1017": lambda d: physical(d)["region"].update(endLine=1),
+        "GH1018": lambda d: run(d)["tool"]["driver"].pop("rules"),
+        "GH2012": lambda d: run(d)["tool"]["driver"]["rules"][0].update(id=" "),
+        "SARIF1004": lambda d: run(d)["originalUriBaseIds"]["%SRCROOT%"].update(
+            uri="file:///work/project"),
+    }
+    for rule, change in cases.items():
+        problems = github_problems(_mutated(out, change))
+        assert any(p.startswith(f"{rule} ") for p in problems), (rule, problems)
+
+
 # ----------------------------------------------------------------------------------- JUnit XML
 
 CASE_CHILDREN = {"failure", "error", "skipped", "system-out", "system-err"}
@@ -222,3 +284,43 @@ def test_junit_with_unreadable_files_is_dashboard_readable(cli: Cli, tmp_path: P
     assert root.get("errors") == "2"
     failed = {c.get("name") for c in root.iter("testcase") if c.find("failure") is not None}
     assert failed == {"A5-TVC-3", "D-1"}
+
+
+@pytest.fixture(scope="module")
+def junit_schema() -> etree.XMLSchema:
+    return etree.XMLSchema(etree.parse(str(JUNIT_XSD)))
+
+
+def junit_xsd_errors(schema: etree.XMLSchema, text: str) -> list[str]:
+    schema.validate(etree.fromstring(text.encode("utf-8")))
+    return [f"{e.line}: {e.message}" for e in schema.error_log]
+
+
+def test_the_junit_xsd_is_jenkins_xunit_unmodified() -> None:
+    assert hashlib.sha256(JUNIT_XSD.read_bytes()).hexdigest() == JUNIT_XSD_SHA256
+    assert "The MIT License" in JUNIT_XSD.read_text(encoding="utf-8")
+
+
+def test_junit_validates_against_the_jenkins_xsd(junit_schema: etree.XMLSchema, cli: Cli,
+                                                 tmp_path: Path,
+                                                 monkeypatch: pytest.MonkeyPatch) -> None:
+    _, out, _ = cli("check", "--format", "junit", str(REQUIREMENTS))
+    assert junit_xsd_errors(junit_schema, out) == []
+    # the requirement's line is in the failure text, since the XSD has no line attribute
+    failure = ET.fromstring(out).find(".//testcase[@name='A5-TVC-3']/failure")
+    assert failure is not None and failure.text is not None
+    assert re.match(r"\S*ariane5\.yaml:16:5: error\[bandwidth-without-amplitude\]", failure.text)
+    unreadable_project(tmp_path)
+    monkeypatch.chdir(tmp_path)
+    _, out, _ = cli("check", "--format", "junit", "requirements")
+    assert junit_xsd_errors(junit_schema, out) == []
+
+
+def test_the_junit_xsd_rejects_what_the_old_output_had(junit_schema: etree.XMLSchema,
+                                                       cli: Cli) -> None:
+    _, out, _ = cli("check", "--format", "junit", str(REQUIREMENTS / "ariane5.yaml"))
+    old = out.replace('name="A5-TVC-1"', 'name="A5-TVC-1" file="ariane5.yaml" line="7"', 1)
+    assert old != out and junit_xsd_errors(junit_schema, old)
+    assert junit_xsd_errors(junit_schema, re.sub(r'(<testsuite [^>]*?) tests="\d+"', r"\1", out))
+    assert junit_xsd_errors(junit_schema, out.replace("<failure ", "<failed ", 1)
+                            .replace("</failure>", "</failed>", 1))
