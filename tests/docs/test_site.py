@@ -19,7 +19,8 @@ from tests.conftest import ROOT
 pytest.importorskip("mkdocs", reason="mkdocs is not installed: pip install -e '.[docs]'")
 
 PAGES = ("index.html", "tutorial/index.html", "method/index.html",
-         "reference/format/index.html", "reference/rules/index.html", "design/index.html")
+         "reference/format/index.html", "reference/rules/index.html", "design/index.html",
+         "ci/index.html")
 EXTERNAL_ASSET = re.compile(r"<(?:script|link|img|iframe)\b[^>]*\b(?:src|href)=\"(?:https?:)?//",
                             re.I)
 
