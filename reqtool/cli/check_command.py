@@ -8,6 +8,7 @@ import sys
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
+    from reqtool.check.config import CheckConfig
     from reqtool.check.runner import CheckResult
 
 FORMATS = ("text", "json", "sarif", "junit")
@@ -55,26 +56,9 @@ def use_colour(choice: str, stream: Any) -> bool:
 
 def run(args: argparse.Namespace) -> int:
     from reqtool.atomic_write import write_atomic
-    from reqtool.check.runner import check_paths
     from reqtool.report.findings import writer
 
-    if args.fix or args.diff:
-        from reqtool.cli.main import UsageError
-        from reqtool.exchange.unit_fix import fix_paths
-
-        if args.diff and args.format != "text" and not args.output:
-            raise UsageError("--diff prints to stdout; write the report with -o FILE")
-        changed = fix_paths(args.paths or None, args.config, write=args.fix)
-        for fixes in changed:
-            if args.diff:
-                sys.stdout.write(fixes.diff())
-            if args.fix:
-                print(f"{fixes.display}: fixed {len(fixes.fixes)} unit spelling(s)",
-                      file=sys.stderr)
-    if args.in_project and args.paths:
-        result = _check_project_documents(args.paths, args.config)
-    else:
-        result = check_paths(args.paths or None, config_file=args.config)
+    result = _check(args)
     for error in result.errors:
         print(str(error), file=sys.stderr)
     colour = args.output is None and use_colour(args.color, sys.stdout)
@@ -86,16 +70,41 @@ def run(args: argparse.Namespace) -> int:
     return result.exit_status
 
 
-def _check_project_documents(paths: list[str], config_file: str | None) -> CheckResult:
-    """``--in-project``: the given files that are project documents, checked together (none:
-    an empty, passing result)."""
+def _check(args: argparse.Namespace) -> CheckResult:
+    from reqtool.check.runner import CheckResult, check_paths, resolve_config
+
+    paths: list[str] | None = args.paths or None
+    config = None
+    if args.in_project and paths:
+        config = resolve_config(paths, args.config)
+        paths = project_documents(paths, config)
+        if not paths:  # none of the changed files is a document: nothing to check
+            return CheckResult(config)
+    if args.fix or args.diff:
+        _fix(args, paths)
+    return check_paths(paths, config=config, config_file=args.config)
+
+
+def project_documents(paths: list[str], config: CheckConfig) -> list[str]:
+    """``--in-project``: those of ``paths`` that are project documents (pre-commit passes every
+    changed YAML file: CI workflows, analysis files, excluded drafts are left out)."""
     from pathlib import Path
 
     from reqtool.check.config import is_project_document
-    from reqtool.check.runner import CheckResult, check_paths, resolve_config
 
-    config = resolve_config(paths, config_file)
-    documents = [p for p in paths if is_project_document(config, Path(p))]
-    if not documents:
-        return CheckResult(config)
-    return check_paths(documents, config=config)
+    return [p for p in paths if is_project_document(config, Path(p))]
+
+
+def _fix(args: argparse.Namespace, paths: list[str] | None) -> None:
+    from reqtool.cli.main import UsageError
+    from reqtool.exchange.unit_fix import fix_paths
+
+    if args.diff and args.format != "text" and not args.output:
+        raise UsageError("--diff prints to stdout; write the report with -o FILE")
+    changed = fix_paths(paths, args.config, write=args.fix)
+    for fixes in changed:
+        if args.diff:
+            sys.stdout.write(fixes.diff())
+        if args.fix:
+            print(f"{fixes.display}: fixed {len(fixes.fixes)} unit spelling(s)",
+                  file=sys.stderr)
