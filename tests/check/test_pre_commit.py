@@ -10,10 +10,12 @@ fresh virtualenv (which would need the network and minutes).
 
 from __future__ import annotations
 
+import json
 import os
 import shutil
 import subprocess
 import sys
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -122,3 +124,29 @@ def test_a_fixed_folder_pattern_would_skip_them(repo: Repo) -> None:
     assert old.returncode == 0 and "Skipped" in old.stdout
     new = repo.pre_commit("run", "reqtool-check", "--all-files")
     assert new.returncode == 1 and "Failed" in new.stdout
+
+
+def test_in_project_follows_pyproject_paths_and_exclude(
+        cli: Callable[..., tuple[int, str, str]], tmp_path: Path,
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """Without pre-commit: ``--in-project`` keeps the files inside ``paths`` (a folder or a
+    single file), drops excluded ones and files outside the project root."""
+    project = tmp_path / "project"
+    (project / "docs").mkdir(parents=True)
+    (project / "pyproject.toml").write_text(
+        '[tool.reqtool]\npaths = ["docs/tvc", "extra.yaml"]\nexclude = ["docs/tvc/old-*"]\n'
+        "required = []\n", encoding="utf-8")
+    bad = "document: D\nrequirements:\n  - {id: X-1, kind: bandwidth, min: 10 Hz}\n"
+    for name in ("docs/tvc/a.yaml", "docs/tvc/old-a.yaml", "docs/notes.yaml", "extra.yaml"):
+        (project / name).parent.mkdir(parents=True, exist_ok=True)
+        (project / name).write_text(bad.replace("X-1", Path(name).stem), encoding="utf-8")
+    outside = tmp_path / "outside.yaml"
+    outside.write_text(bad, encoding="utf-8")
+    monkeypatch.chdir(project)
+    status, out, _ = cli("check", "--in-project", "--format", "json", "docs/tvc/a.yaml",
+                         "docs/tvc/old-a.yaml", "docs/notes.yaml", "extra.yaml", str(outside))
+    assert status == 1
+    checked = {f["file"] for f in json.loads(out)["findings"]}
+    assert checked == {"docs/tvc/a.yaml", "extra.yaml"}
+    status, out, _ = cli("check", "--in-project", "docs/notes.yaml", str(outside))
+    assert (status, out) == (0, "0 files, 0 requirements: 0 errors, 0 warnings, 0 info\n")
