@@ -1,8 +1,9 @@
 """The checks GitHub code scanning's ingestion applies to a SARIF file, as the SARIF
 multitool's validation rules state them (``sarif validate --rule-kinds Ghas``).
 
-The multitool is a .NET tool on NuGet, which this project cannot install (its CI reaches PyPI,
-npm and Debian only), so each rule is restated here from its source, microsoft/sarif-sdk at
+The multitool itself runs in ``test_sarif_multitool.py`` (from npm, about 50 s with its
+install); these restatements are the fast check that the other tests use, and that test holds
+them against the real tool. Each rule is restated from its source, microsoft/sarif-sdk at
 commit a4dbd243d9586b7d60b5ea21841d991e73b36f3b (MIT licence):
 ``src/Sarif.Multitool.Library/Rules/<rule>.cs``. The rules GitHub's policy file enables
 (``policies/github.config.xml``: GH1001-GH1007 as errors) and the "Ghas" rule kind's

@@ -1,6 +1,6 @@
 """CI integrations: ``--format sarif`` is valid against the official SARIF 2.1.0 schema and
 passes the checks GitHub code scanning's ingestion applies (``github_sarif_rules``, restated
-from microsoft/sarif-sdk); ``--format junit`` validates against the JUnit XSD of Jenkins' xUnit
+from microsoft/sarif-sdk; the multitool itself runs in ``test_sarif_multitool.py``); ``--format junit`` validates against the JUnit XSD of Jenkins' xUnit
 plugin and has the counts that CI dashboards read.
 
 The SARIF schema in ``tests/data`` is the OASIS one, unmodified (see ``tests/data/README.md``).
@@ -147,7 +147,46 @@ def test_sarif_passes_github_ingestion_rules(cli: Cli, tmp_path: Path,
     assert github_problems(json.loads(out)) == []
 
 
-def _mutated(text: str, change: Callable[[Any], None]) -> Any:
+def _run(d: Any) -> Any:
+    return d["runs"][0]
+
+
+def _first(d: Any) -> Any:
+    return _run(d)["results"][0]
+
+
+def _physical(d: Any) -> Any:
+    return _first(d)["locations"][0]["physicalLocation"]
+
+
+# A defect per GitHub rule, made in a copy of a good log. The first is the output before
+# issue 12: document-level results without a region.
+MUTATIONS: dict[str, Callable[[Any], None]] = {
+    "GH1003": lambda d: _physical(d).pop("region"),
+    "GH1001": lambda d: _first(d).pop("locations"),
+    "GH1002": lambda d: _first(d).update(codeFlows=[{"threadFlows": [{"locations": [
+        {"index": 0}]}]}]),
+    "GH1004": lambda d: _run(d).update(results=[_first(d)] * (GH1004_LIMITS["results"] + 1)),
+    "GH1005": lambda d: _physical(d)["artifactLocation"].update(
+        uri="https://example.org/ariane5.yaml"),
+    "GH1006": lambda d: _physical(d).update(artifactLocation={
+        "uri": "file:///elsewhere/ariane5.yaml"}),
+    "GH1007": lambda d: _first(d)["message"].update(text=""),
+    "GH1011": lambda d: d.update({"$schema": "https://schemastore.azurewebsites.net/"
+                                             "schemas/json/sarif-2.1.0-rtm.4.json"}),
+    "GH1013": lambda d: d.update(version="2.0.0"),
+    "GH1014": lambda d: _run(d).pop("results"),
+    "GH1015": lambda d: _first(d).update(locations=[]),
+    "GH1016": lambda d: _first(d)["locations"][0].pop("physicalLocation"),
+    "GH1017": lambda d: _physical(d)["region"].update(endLine=1),
+    "GH1018": lambda d: _run(d)["tool"]["driver"].pop("rules"),
+    "GH2012": lambda d: _run(d)["tool"]["driver"]["rules"][0].update(id=" "),
+    "SARIF1004": lambda d: _run(d)["originalUriBaseIds"]["%SRCROOT%"].update(
+        uri="file:///work/project"),
+}
+
+
+def mutated(text: str, change: Callable[[Any], None]) -> Any:
     data = json.loads(text)
     change(data)
     return data
@@ -155,37 +194,10 @@ def _mutated(text: str, change: Callable[[Any], None]) -> Any:
 
 def test_the_github_rules_reject_what_github_rejects(cli: Cli) -> None:
     """Each rule restated from sarif-sdk fires on the defect it names, so a pass above means
-    something. The first case is the output before issue 12: document-level results without a
-    region."""
+    something."""
     _, out, _ = cli("check", "--format", "sarif", str(REQUIREMENTS / "ariane5.yaml"))
-    run = lambda d: d["runs"][0]  # noqa: E731
-    result = lambda d: run(d)["results"][0]  # noqa: E731
-    physical = lambda d: result(d)["locations"][0]["physicalLocation"]  # noqa: E731
-    cases: dict[str, Callable[[Any], None]] = {
-        "GH1003": lambda d: physical(d).pop("region"),
-        "GH1001": lambda d: result(d).pop("locations"),
-        "GH1002": lambda d: result(d).update(codeFlows=[{"threadFlows": [{"locations": [
-            {"index": 0}]}]}]),
-        "GH1004": lambda d: run(d).update(results=[result(d)] * (GH1004_LIMITS["results"] + 1)),
-        "GH1005": lambda d: physical(d)["artifactLocation"].update(
-            uri="https://example.org/ariane5.yaml"),
-        "GH1006": lambda d: physical(d)["artifactLocation"].update(
-            uri="file:///elsewhere/ariane5.yaml"),
-        "GH1007": lambda d: result(d)["message"].update(text=""),
-        "GH1011": lambda d: d.update({"$schema": "https://schemastore.azurewebsites.net/"
-                                                 "schemas/json/sarif-2.1.0-rtm.4.json"}),
-        "GH1013": lambda d: d.update(version="2.0.0"),
-        "GH1014": lambda d: run(d).pop("results"),
-        "GH1015": lambda d: result(d).update(locations=[]),
-        "GH1016": lambda d: result(d)["locations"][0].pop("physicalLocation"),
-        "GH1017": lambda d: physical(d)["region"].update(endLine=1),
-        "GH1018": lambda d: run(d)["tool"]["driver"].pop("rules"),
-        "GH2012": lambda d: run(d)["tool"]["driver"]["rules"][0].update(id=" "),
-        "SARIF1004": lambda d: run(d)["originalUriBaseIds"]["%SRCROOT%"].update(
-            uri="file:///work/project"),
-    }
-    for rule, change in cases.items():
-        problems = github_problems(_mutated(out, change))
+    for rule, change in MUTATIONS.items():
+        problems = github_problems(mutated(out, change))
         assert any(p.startswith(f"{rule} ") for p in problems), (rule, problems)
 
 

@@ -104,10 +104,16 @@ def _results(result: CheckResult, locator: _Locator) -> list[dict[str, Any]]:
     return out
 
 
+def _display_name(rule: str) -> str:
+    """A rule's ``name``: SARIF wants it different from the opaque ``id`` (multitool rule
+    SARIF1001), so ``bandwidth-without-amplitude`` is named ``BandwidthWithoutAmplitude``."""
+    return "".join(part.capitalize() for part in rule.split("-"))
+
+
 def to_dict(result: CheckResult) -> dict[str, Any]:
     locator = _Locator(result)
     rules = [
-        {"id": rule.name, "name": rule.name,
+        {"id": rule.name, "name": _display_name(rule.name),
          "shortDescription": {"text": rule.summary},
          "fullDescription": {"text": rule.doc},
          "defaultConfiguration": {"level": _LEVEL[rule.severity]},
