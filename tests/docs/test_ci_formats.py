@@ -1,7 +1,8 @@
 """CI integrations: ``--format sarif`` is valid against the official SARIF 2.1.0 schema and
 passes the checks GitHub code scanning's ingestion applies (``github_sarif_rules``, restated
-from microsoft/sarif-sdk; the multitool itself runs in ``test_sarif_multitool.py``); ``--format junit`` validates against the JUnit XSD of Jenkins' xUnit
-plugin and has the counts that CI dashboards read.
+from microsoft/sarif-sdk; the multitool itself runs in ``test_sarif_multitool.py``);
+``--format junit`` validates against the JUnit XSD of Jenkins' xUnit plugin and has the counts
+that CI dashboards read.
 
 The SARIF schema in ``tests/data`` is the OASIS one, unmodified (see ``tests/data/README.md``).
 It declares JSON Schema draft-04, so the validator of that draft is used, with the ``uri`` and
@@ -322,6 +323,9 @@ def test_junit_validates_against_the_jenkins_xsd(junit_schema: etree.XMLSchema, 
     failure = ET.fromstring(out).find(".//testcase[@name='A5-TVC-3']/failure")
     assert failure is not None and failure.text is not None
     assert re.match(r"\S*ariane5\.yaml:16:5: error\[bandwidth-without-amplitude\]", failure.text)
+    # and every requirement's place is a property of its suite
+    place = ET.fromstring(out).find(".//testsuite/properties/property[@name='A5-TVC-3']")
+    assert place is not None and place.get("value", "").endswith("ariane5.yaml:16:5")
     unreadable_project(tmp_path)
     monkeypatch.chdir(tmp_path)
     _, out, _ = cli("check", "--format", "junit", "requirements")

@@ -1,8 +1,9 @@
 """JUnit XML check output: a test suite per document, a test case per requirement.
 
 It validates against the JUnit schema of Jenkins' xUnit plugin (``tests/data/junit-10.xsd``),
-which has no ``file`` or ``line`` on a test case: the document is the suite's ``file``, and
-the line of each finding starts its failure or output text (``file:line:column: ...``).
+which has no ``file`` or ``line`` on a test case: the document is the suite's ``file``, the
+place of each requirement is a suite property (``A5-TVC-3`` = ``requirements/ariane5.yaml:16:5``),
+and each finding's failure or output text starts with its ``file:line:column``.
 """
 
 from __future__ import annotations
@@ -38,6 +39,10 @@ def to_element(result: CheckResult) -> ET.Element:
     for doc in result.loaded:
         suite = ET.SubElement(root, "testsuite", name=doc.file, file=doc.file)
         findings = by_file.get(doc.file, [])
+        properties = ET.SubElement(suite, "properties")
+        for decl in doc.ids:
+            ET.SubElement(properties, "property", name=decl.id,
+                          value=f"{decl.file}:{decl.position.line}:{decl.position.column}")
         tests = failures = 0
         names = []
         for decl in doc.ids:
