@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import sys
 from pathlib import Path
@@ -60,6 +61,8 @@ def run(args: argparse.Namespace) -> int:
                               suffix="" if args.case is None else f"_case{args.case}")
     except OSError as exc:
         raise SourceError(args.out, f"cannot write outputs: {exc.strerror or exc}") from None
+    if args.case is None:  # the nominal six steps: verify will find them in the cache
+        _share_with_verify(Path(args.path), result, files)
     if args.format == "json":
         text = json_text(result, files)
         if shown:
@@ -72,3 +75,15 @@ def run(args: argparse.Namespace) -> int:
         text += f"\n  wrote {len(files)} files under {args.out}/"
     sys.stdout.write(text + "\n")
     return 0
+
+
+def _share_with_verify(path: Path, result: Any, files: list[str]) -> None:
+    """Store the result in the project's cache (the one ``reqtool verify`` reads), with the
+    plots just written, so that a verify after an analyze runs nothing."""
+    from reqtool.verify.analysis_cache import record_analysis
+
+    stem = Path(result.file).stem + "_"
+    plots = {Path(f).stem[len(stem):]: Path(f).read_text(encoding="utf-8")
+             for f in files if f.endswith(".svg") and Path(f).stem.startswith(stem)}
+    with contextlib.suppress(OSError):  # a read-only project: the results are printed
+        record_analysis(path, result, plots)

@@ -25,7 +25,7 @@ def register(subparsers: Any) -> None:
                              "clears suspect links; an accepted inspection or review counts "
                              "as verified")
     parser.add_argument("-q", "--quiet", action="store_true",
-                        help="print only the verdicts that are not verified, and the summary")
+                        help="hide info findings and the verified requirements")
     parser.add_argument("--format", choices=("text", "json"), default="text")
     parser.set_defaults(run=run)
 
@@ -63,18 +63,20 @@ def run(args: argparse.Namespace) -> int:
     from reqtool.trace.matrix import build_matrix
 
     matrix = build_matrix(result)
-    findings = [*result.all_findings, *matrix.findings]
-    if not args.quiet:
-        for finding in findings:
-            if finding.severity.label != "info":
-                print(format_finding(finding))
+    findings = [f for f in [*result.all_findings, *matrix.findings]
+                if not (args.quiet and f.severity.label == "info")]  # -q hides info only
+    for finding in findings:
+        print(format_finding(finding))
     width = max((len(v.id) for v in result.verdicts), default=10)
+    column = max((len(v.shown_verdict) for v in result.verdicts), default=12)
     for verdict in result.verdicts:
         if args.quiet and verdict.verdict == "verified":
             continue
-        print(f"{verdict.id:<{width}}  {verdict.verdict:<12}  {verdict.kind}")
+        print(f"{verdict.id:<{width}}  {verdict.shown_verdict:<{column}}  {verdict.kind}")
         for problem in verdict.problems:
             print(f"{'':<{width}}    not verifiable as written: {problem}")
+        for reason in verdict.why_not:
+            print(f"{'':<{width}}    not verified: {reason}")
         if verdict.verdict in ("failed", "suspect"):
             for link in verdict.links:
                 if link.status in ("fail", "error"):
@@ -85,18 +87,31 @@ def run(args: argparse.Namespace) -> int:
     counts = result.counts()
     print(f"{len(result.verdicts)} requirements: " + ", ".join(
         f"{counts[name]} {name}" for name in ("verified", "failed", "not verified", "suspect")))
+    synthetic = sum(1 for v in result.verdicts if v.synthetic_evidence)
+    if synthetic:
+        print(f"  {synthetic} of them rest on evidence marked synthetic (not a real test)")
     total = result.analyses_run + result.analyses_cached
     if total:
         note = " (inputs unchanged: nothing recomputed)" if not result.analyses_run else ""
         print(f"analyses: {result.analyses_run} run, {result.analyses_cached} from cache{note}")
+        _print_reruns(result.rerun_reasons, "analysis")
     if result.campaigns_run + result.campaigns_cached:
         print(f"campaigns: {result.campaigns_run} run, {result.campaigns_cached} from cache")
+        _print_reruns(result.rerun_reasons, "campaign")
     levels = Counter(f.severity.label for f in findings)
     errors, warnings = levels["error"], levels["warning"]
-    print(f"findings: {errors} error{'s' * (errors != 1)}, {warnings} warning"
-          f"{'s' * (warnings != 1)}, {levels['info']} info")
+    summary = (f"findings: {errors} error{'s' * (errors != 1)}, {warnings} warning"
+               f"{'s' * (warnings != 1)}")
+    print(summary if args.quiet else f"{summary}, {levels['info']} info")
     if accept:
         print(f"accepted: verification record written to {result.baseline.path.name}")
     for path in written:
         print(f"wrote {path}")
     return result.exit_status
+
+
+def _print_reruns(reasons: dict[str, list[str]], kind: str) -> None:
+    """Why each analysis or campaign was recomputed: which input's fingerprint changed."""
+    for name, why in sorted(reasons.items()):
+        if name.startswith(kind + " "):
+            print(f"  re-ran {name}: {'; '.join(why)}")

@@ -17,15 +17,21 @@ def report_dict(data: ReportData) -> dict[str, Any]:
         "summary": {**dict(matrix.counts), "requirements": len(result.verdicts),
                     "analyses_run": result.analyses_run,
                     "analyses_cached": result.analyses_cached,
+                    "campaigns_run": result.campaigns_run,
+                    "campaigns_cached": result.campaigns_cached,
+                    "rerun_reasons": result.rerun_reasons,
+                    "synthetic_evidence": sum(v.synthetic_evidence for v in result.verdicts),
                     "exit_status": result.exit_status},
         "requirements": [
             {"id": v.id, "file": v.file, "kind": v.kind, "verdict": v.verdict,
+             "synthetic_evidence": v.synthetic_evidence, "reasons": v.reasons,
              "computed_verdict": v.computed, "suspect_reasons": v.suspect_reasons,
              "fingerprint": v.fingerprint, "inputs": v.inputs, "parents": v.parents,
              "children": v.children,
              "links": [{"method": link.method, "artifact": link.artifact,
                         "result": link.result, "criterion": link.criterion,
-                        "status": link.status, "detail": link.detail}
+                        "status": link.status, "detail": link.detail,
+                        "synthetic_evidence": link.synthetic}
                        for link in v.links]}
             for v in result.verdicts
         ],

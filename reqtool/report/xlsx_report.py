@@ -69,10 +69,11 @@ def render_xlsx(data: ReportData) -> bytes:
     result, matrix = data.result, data.matrix
     sheet("Requirements",
           ["id", "document", "file", "kind", "title", "text", "values (with units)",
-           "derived from", "verdict", "why not verified / suspect"],
+           "derived from", "verdict", "why not verified / suspect", "synthetic evidence"],
           [[v.id, v.document, v.file, v.kind, v.title, v.text,
             requirement_values(v.entry.requirement if v.entry else None),
-            ", ".join(v.parents), v.verdict, "; ".join([*v.problems, *v.suspect_reasons])]
+            ", ".join(v.parents), v.verdict, "; ".join([*v.reasons, *v.suspect_reasons]),
+            "yes" if v.synthetic_evidence else "no"]
            for v in result.verdicts], fill_column=8)
     sheet("Documents",
           ["file", "document", "requirements", "β_max [deg]", "ω_SR [deg/s]", "D_P [Hz]"],

@@ -1,20 +1,22 @@
-"""Verification artifacts: analysis files (run once, cached by input fingerprint) and
-evidence files (read once per run), resolved strictly inside the project folder."""
+"""Verification artifacts: analysis files (run once, cached by input fingerprint: see
+``analysis_cache``) and evidence files (read once per run), resolved strictly inside the
+project folder."""
 
 from __future__ import annotations
 
 import json
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import TypeVar
 
-from reqtool import __version__
 from reqtool.atomic_write import write_atomic
 from reqtool.load.diagnostics import SourceError
-from reqtool.verify.baseline import file_fingerprint, input_fingerprint
+from reqtool.verify.analysis_cache import AnalysisCache, AnalysisRecord
+from reqtool.verify.baseline import input_fingerprint
 from reqtool.verify.campaign_results import CampaignRecord, distributions, flatten
 from reqtool.verify.evidence import Evidence, read_evidence
+
+__all__ = ["AnalysisRecord", "ArtifactError", "ArtifactStore", "resolve_artifact"]
 
 T = TypeVar("T")
 
@@ -48,28 +50,6 @@ def resolve_artifact(root: Path, name: str) -> Path:
     return path
 
 
-@dataclass(slots=True)
-class AnalysisRecord:
-    """The results of one analysis file, fresh or from the cache."""
-
-    file: str
-    title: str
-    fingerprint: str
-    steps: dict[str, Any]
-    inputs: dict[str, str]
-    plots: dict[str, str] = field(default_factory=dict)
-    cached: bool = False
-
-    def value(self, name: str) -> float | None:
-        value = self.steps.get(name)
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            return None
-        return float(value)
-
-    def numeric_names(self) -> list[str]:
-        return sorted(k for k in self.steps if self.value(k) is not None)
-
-
 class ArtifactStore:
     """Loads each artifact once per run; analyses go through the on-disk cache."""
 
@@ -89,6 +69,7 @@ class ArtifactStore:
         self._fingerprints: dict[Path, str] = {}
         self._relative: dict[Path, str] = {}
         self._root = root.resolve()
+        self.cache = AnalysisCache(root, cache_dir)
 
     def resolve(self, name: str) -> Path:
         """``resolve_artifact`` once per distinct name in a run."""
@@ -133,33 +114,62 @@ class ArtifactStore:
 
     def analysis(self, path: Path) -> AnalysisRecord:
         key = self.relative(path)
-        return self._once(self.analyses, key,
-                          lambda: self._cached(path, key) or self._run(path, key))
+        return self._once(self.analyses, key, lambda: self._analysis(path, key))
 
     def evidence_file(self, path: Path) -> Evidence:
         key = self.relative(path)
         return self._once(self.evidence, key, lambda: read_evidence(path, key))
 
-    def campaign(self, path: Path, inputs: dict[str, str]) -> CampaignRecord:
-        """The campaign of an analysis file (its ``dispersions:``), run once and cached by
-        the same fingerprint as the analysis (``inputs``: the analysis's input files)."""
+    def campaign(self, path: Path, record: AnalysisRecord) -> CampaignRecord:
+        """The campaign of an analysis file (its ``dispersions:``), run once and cached by the
+        fingerprints of what it reads (``record``: the file's six-step results)."""
         key = self.relative(path)
-        return self._once(self.campaigns, key, lambda: self._campaign(path, key, inputs),
+        return self._once(self.campaigns, key, lambda: self._campaign(path, key, record),
                           failure=f"campaign:{key}")
 
-    def _campaign(self, path: Path, key: str, inputs: dict[str, str]) -> CampaignRecord:
-        cache = self._cache_path(path, "campaign", inputs)
+    def _analysis(self, path: Path, key: str) -> AnalysisRecord:
+        record = self.cache.load_analysis(path, key, plots=self.plots)
+        if record is not None:
+            self.reused += 1
+            return record
+        from reqtool.analyze import load_analysis, run_analysis
+        from reqtool.analyze.campaign_output import finite_json
+
+        analysis = load_analysis(path, key)
+        inputs = self.cache.six_step_inputs(path, key, analysis)
+        self.cache.reasons[f"analysis {key}"] = self.cache.why_rerun(
+            key, "analysis", inputs, plots=self.plots)
+        result = run_analysis(path, key)
+        plots: dict[str, str] = {}
+        if self.plots:
+            from reqtool.analyze.plots import render_plots
+
+            plots = {name: svg.decode("utf-8") for name, svg in render_plots(result).items()}
+        record = AnalysisRecord(key, result.title, result.fingerprint,
+                                finite_json(result.steps_dict()), inputs, plots)
+        self.cache.store_analysis(path, record)
+        self.ran += 1
+        return record
+
+    def _campaign(self, path: Path, key: str, analysis: AnalysisRecord) -> CampaignRecord:
+        inputs = self.cache.campaign_inputs(path, key, analysis.inputs)
+        cache = self.cache.campaign_path(key, inputs)
+        data = self.cache.read(cache)
         try:
-            record = CampaignRecord.from_json(json.loads(cache.read_text(encoding="utf-8")))
-        except (OSError, ValueError, KeyError, TypeError):
-            record = self._run_campaign(path, key)
+            if data is None:
+                raise ValueError("no cached campaign")
+            record = CampaignRecord.from_json(data, inputs)
+        except (ValueError, KeyError, TypeError):
+            self.cache.reasons[f"campaign {key}"] = self.cache.why_rerun(key, "campaign", inputs)
+            record = self._run_campaign(path, key, inputs)
             write_atomic(cache, json.dumps(record.to_json(), sort_keys=True) + "\n")
+            self.cache.remember_campaign(key, inputs)
             self.campaigns_ran += 1
             return record
         self.campaigns_reused += 1
         return record
 
-    def _run_campaign(self, path: Path, key: str) -> CampaignRecord:
+    def _run_campaign(self, path: Path, key: str, inputs: dict[str, str]) -> CampaignRecord:
         from reqtool.analyze.campaign import CampaignError, campaign_plan, run_campaign
 
         plan = campaign_plan(path, display=key)
@@ -170,73 +180,4 @@ class ArtifactStore:
         if result.interrupted:
             raise KeyboardInterrupt
         return CampaignRecord(key, result.done, plan.seed, flatten(result.summary()),
-                              distributions(result))
-
-    def _cache_path(self, path: Path, kind: str = "analysis",
-                    inputs: dict[str, str] | None = None) -> Path:
-        """The cache file of ``path``: named by reqtool's version, the file's bytes and,
-        for a campaign, the fingerprints of every input the analysis read."""
-        import hashlib
-
-        digest = hashlib.sha256(f"{__version__}\0{self.relative(path)}\0".encode())
-        digest.update(input_fingerprint(path).encode())
-        for name, fingerprint in sorted((inputs or {}).items()):
-            digest.update(f"\0{name}\0{fingerprint}".encode())
-        return self.cache_dir / f"{kind}-{digest.hexdigest()[:32]}.json"
-
-    def _cached(self, path: Path, key: str) -> AnalysisRecord | None:
-        cache = self._cache_path(path)
-        try:
-            data = json.loads(cache.read_text(encoding="utf-8"))
-        except (OSError, ValueError):
-            return None
-        try:
-            inputs = dict(data["inputs"])
-            for name, digest in inputs.items():
-                dependency = self.root / name
-                if not dependency.is_file() or input_fingerprint(dependency) != digest:
-                    return None
-            record = AnalysisRecord(key, str(data["title"]), str(data["fingerprint"]),
-                                    dict(data["steps"]), inputs, dict(data.get("plots", {})),
-                                    cached=True)
-        except (KeyError, TypeError, ValueError):
-            return None
-        if self.plots and not record.plots:
-            return None
-        self.reused += 1
-        return record
-
-    def _run(self, path: Path, key: str) -> AnalysisRecord:
-        from reqtool.analyze import load_analysis, run_analysis
-        from reqtool.analyze.campaign_output import finite_json
-
-        analysis = load_analysis(path, key)
-        inputs = {key: input_fingerprint(path)}
-        profiles = [analysis.spec.wind.profile]
-        dispersions = analysis.spec.dispersions
-        if dispersions is not None and dispersions.wind is not None:
-            profiles += dispersions.wind.profiles or []  # the campaign's alternative winds
-        for profile in profiles:
-            if profile.csv is None:
-                continue
-            data_file = (path.parent / profile.csv.file).resolve()
-            if not data_file.is_file():
-                continue  # the campaign reports it when it runs
-            try:
-                inputs[self.relative(data_file)] = file_fingerprint(data_file)
-            except ValueError:
-                inputs[data_file.as_posix()] = file_fingerprint(data_file)
-        result = run_analysis(path, key)
-        plots: dict[str, str] = {}
-        if self.plots:
-            from reqtool.analyze.plots import render_plots
-
-            plots = {name: svg.decode("utf-8") for name, svg in render_plots(result).items()}
-        record = AnalysisRecord(key, result.title, result.fingerprint,
-                                finite_json(result.steps_dict()), inputs, plots)
-        payload = {"reqtool": __version__, "file": key, "title": record.title,
-                   "fingerprint": record.fingerprint, "inputs": inputs,
-                   "steps": record.steps, "plots": plots}
-        write_atomic(self._cache_path(path), json.dumps(payload, sort_keys=True) + "\n")
-        self.ran += 1
-        return record
+                              distributions(result), inputs=inputs)

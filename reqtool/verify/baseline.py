@@ -19,6 +19,14 @@ from reqtool.load.diagnostics import SourceError
 
 BASELINE_NAME = "verified.json"
 FORMAT_VERSION = 1
+DISPERSIONS = "#dispersions"  # the input name of an analysis file's dispersions: section
+
+
+def input_label(name: str) -> str:
+    """An input's name as printed: ``the dispersions: section of analyses/vls1.yaml``."""
+    if name.endswith(DISPERSIONS):
+        return f"the dispersions: section of {name[:-len(DISPERSIONS)]}"
+    return name
 
 
 def file_fingerprint(path: Path) -> str:
@@ -102,9 +110,9 @@ class Baseline:
         for name, digest in sorted(inputs.items()):
             before = entry.inputs.get(name)
             if before is None:
-                reasons.append(f"{name} is a new input")
+                reasons.append(f"{input_label(name)} is a new input")
             elif before != digest:
-                reasons.append(f"{name} changed since it was accepted")
+                reasons.append(f"{input_label(name)} changed since it was accepted")
         for name in sorted(set(entry.inputs) - set(inputs)):
-            reasons.append(f"{name} is no longer an input")
+            reasons.append(f"{input_label(name)} is no longer an input")
         return reasons

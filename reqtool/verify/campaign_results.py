@@ -8,8 +8,14 @@ runs and seed). Names, with the unit taken from the metric's suffix as for any r
   p99_7); ``campaign.p99_7_ci_high.…`` / ``…_ci_low.…`` — its 95 % confidence bounds, the
   conservative choice for a requirement;
 * ``campaign.mean.…``, ``campaign.min.…``, ``campaign.max.…``;
-* ``campaign.p_lost_control``, ``campaign.p_saturated`` and their ``_ci_high`` / ``_ci_low``
-  (probabilities, plain numbers from 0 to 1).
+* ``campaign.p_lost_control_percent``, ``campaign.p_saturated_percent`` and their
+  ``…_ci_low_percent`` / ``…_ci_high_percent`` bounds: probabilities, in % like everything
+  reqtool prints (the terminal, the HTML report, the workbook and these JSON names).
+
+Which tail of a metric is conservative depends on the metric: for a quantity the design must
+cover (a slew rate, a deflection) the high percentiles and their upper bounds; for one the
+requirement bounds from below (the critical wind factor, a margin) the low percentiles and
+their lower bounds. ``Distribution.upper_is_worse`` records which.
 """
 
 from __future__ import annotations
@@ -30,6 +36,19 @@ class Distribution:
     edges: list[float]
     counts: list[int]
     cdf: list[tuple[float, float]]  # (value, fraction of runs at or below it)
+    upper_is_worse: bool = True  # False: the low tail is the conservative side
+
+    @property
+    def tail_levels(self) -> tuple[str, ...]:
+        """The percentile levels that matter, from the median to the conservative tail."""
+        return ("p50", "p90", "p99", "p99_7") if self.upper_is_worse else \
+            ("p50", "p10", "p1", "p0_3")
+
+    @property
+    def bound_name(self) -> str:
+        """The result name of the conservative confidence bound of the extreme percentile."""
+        level = self.tail_levels[-1]
+        return f"{PREFIX}{level}_ci_{'high' if self.upper_is_worse else 'low'}.{self.metric}"
 
 
 @dataclass(slots=True)
@@ -42,6 +61,7 @@ class CampaignRecord:
     values: dict[str, float | None]
     distributions: list[Distribution] = field(default_factory=list)
     cached: bool = False
+    inputs: dict[str, str] = field(default_factory=dict)  # what the campaign read
 
     def value(self, name: str) -> float | None:
         return self.values.get(name)
@@ -53,15 +73,18 @@ class CampaignRecord:
         return {"file": self.file, "runs": self.runs, "seed": self.seed, "values": self.values,
                 "distributions": [
                     {"metric": d.metric, "description": d.description, "edges": d.edges,
-                     "counts": d.counts, "cdf": d.cdf} for d in self.distributions]}
+                     "counts": d.counts, "cdf": d.cdf, "upper_is_worse": d.upper_is_worse}
+                    for d in self.distributions]}
 
     @classmethod
-    def from_json(cls, data: dict[str, Any]) -> CampaignRecord:
+    def from_json(cls, data: dict[str, Any], inputs: dict[str, str] | None = None
+                  ) -> CampaignRecord:
         return cls(str(data["file"]), int(data["runs"]), int(data["seed"]),
                    dict(data["values"]),
                    [Distribution(d["metric"], d["description"], list(d["edges"]),
-                                 list(d["counts"]), [tuple(p) for p in d["cdf"]])
-                    for d in data["distributions"]], cached=True)
+                                 list(d["counts"]), [tuple(p) for p in d["cdf"]],
+                                 bool(d["upper_is_worse"]))
+                    for d in data["distributions"]], cached=True, inputs=dict(inputs or {}))
 
 
 def _finite(value: Any) -> float | None:
@@ -81,9 +104,10 @@ def flatten(summary: dict[str, Any]) -> dict[str, float | None]:
         for statistic in ("mean", "min", "max"):
             values[f"{PREFIX}{statistic}.{metric}"] = _finite(data[statistic])
     for name, data in summary["probabilities"].items():
-        values[f"{PREFIX}p_{name}"] = _finite(data["probability"])
-        values[f"{PREFIX}p_{name}_ci_low"] = _finite(data["ci_low"])
-        values[f"{PREFIX}p_{name}_ci_high"] = _finite(data["ci_high"])
+        for suffix, number in (("", "probability"), ("_ci_low", "ci_low"),
+                               ("_ci_high", "ci_high")):
+            value = _finite(data[number])
+            values[f"{PREFIX}p_{name}{suffix}_percent"] = None if value is None else 100 * value
     return values
 
 
@@ -112,5 +136,6 @@ def distributions(result: Any, bins: int = 40, points: int = 200) -> list[Distri
         pick = np.unique(np.linspace(0, filled.size - 1, min(points, filled.size)).astype(int))
         cdf = [(float(centres[filled[i]]), float(cumulative[i])) for i in pick]
         out.append(Distribution(metric, METRICS[metric][1], [float(e) for e in edges],
-                                np.rint(counts).astype(np.int64).tolist(), cdf))
+                                np.rint(counts).astype(np.int64).tolist(), cdf,
+                                upper_is_worse=bool(METRICS[metric][0])))
     return out

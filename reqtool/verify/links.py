@@ -24,10 +24,11 @@ from reqtool.verify.artifacts import (
     ArtifactStore,
 )
 from reqtool.verify.campaign_results import PREFIX as CAMPAIGN_PREFIX
+from reqtool.verify.coverage import HUMAN_METHODS
 from reqtool.verify.criteria import Criterion, CriterionError, evaluate
 from reqtool.verify.evidence import Evidence
 
-HUMAN_METHODS = ("inspection", "review", "demonstration")
+__all__ = ["HUMAN_METHODS", "LinkOutcome", "default_criterion", "evaluate_link"]
 
 
 @dataclass(slots=True)
@@ -43,6 +44,7 @@ class LinkOutcome:
     position: Position
     inputs: dict[str, str] = field(default_factory=dict)
     error_code: str | None = None
+    synthetic: bool = False  # the evidence it compared is marked synthetic
 
 
 def default_criterion(requirement: AnyRequirement, method: str) -> str | None:
@@ -103,10 +105,13 @@ def _evaluate(req: AnyRequirement, link: VerificationLink, store: ArtifactStore,
             raise CriterionError("unknown-result", f"link to analysis '{link.artifact}' names no "
                                  f"result; give 'result:', one of: {names}")
         if link.result.startswith(CAMPAIGN_PREFIX):
-            campaign = store.campaign(path, record.inputs)
+            campaign = store.campaign(path, record)
+            outcome.inputs.update(campaign.inputs)
             value = campaign.value(link.result)
             if value is None:
-                shown = [n for n in campaign.names() if n.endswith(link.result.split(".")[-1])]
+                last = link.result.split(".")[-1]
+                shown = [n for n in campaign.names() if n.endswith(last)] or \
+                    [n for n in campaign.names() if last in n]
                 raise CriterionError(
                     "unknown-result", f"the campaign of '{link.artifact}' gives no "
                     f"'{link.result}' ({campaign.runs} runs; a confidence bound may need more "
@@ -123,6 +128,7 @@ def _evaluate(req: AnyRequirement, link: VerificationLink, store: ArtifactStore,
     elif path.suffix in EVIDENCE_SUFFIXES:
         evidence = store.evidence_file(path)
         outcome.inputs[evidence.file] = store.fingerprint(path)
+        outcome.synthetic = evidence.synthetic
         name, value, how = _measured(req, link, evidence)
         _compare(req, link, outcome, name, value, f"test {link.artifact}: {how}")
     else:

@@ -26,6 +26,7 @@ from reqtool.verify.baseline import (
     requirement_fingerprint,
 )
 from reqtool.verify.campaign_results import CampaignRecord
+from reqtool.verify.coverage import uncovered_fields
 from reqtool.verify.evidence import Evidence
 from reqtool.verify.links import LinkOutcome, evaluate_link
 
@@ -52,6 +53,19 @@ class RequirementVerdict:
     children: list[str] = field(default_factory=list)
     entry: Entry | None = None
     problems: list[str] = field(default_factory=list)  # why it cannot be verified as written
+    why_not: list[str] = field(default_factory=list)  # why else it is not verified
+    synthetic_evidence: bool = False  # a link's evidence is marked synthetic
+
+    @property
+    def reasons(self) -> list[str]:
+        """Why the requirement is not verified (empty unless the evaluation says so)."""
+        return [*(f"not verifiable as written: {p}" for p in self.problems), *self.why_not]
+
+    @property
+    def shown_verdict(self) -> str:
+        """The verdict as printed: ``verified (synthetic evidence)`` when it rests on
+        evidence marked synthetic."""
+        return self.verdict + (" (synthetic evidence)" if self.synthetic_evidence else "")
 
 
 @dataclass(slots=True)
@@ -67,6 +81,7 @@ class VerificationResult:
     campaigns: dict[str, CampaignRecord] = field(default_factory=dict)
     campaigns_run: int = 0
     campaigns_cached: int = 0
+    rerun_reasons: dict[str, list[str]] = field(default_factory=dict)  # "analysis <file>"
 
     def counts(self) -> Counter[str]:
         counts: Counter[str] = Counter({name: 0 for name in VERDICTS})
@@ -111,14 +126,16 @@ def _verdict(file: str, document: str | None, entry: Entry, store: ArtifactStore
                                         requirement=req.id, position=link.position))
     inputs = {k: v for link in links for k, v in link.inputs.items()}
     computed = _combine(links)
-    if problems and computed == "verified":
-        computed = "not verified"  # the evidence passes, but the requirement is defective
+    uncovered = uncovered_fields(req, links)
+    if (problems or uncovered) and computed == "verified":
+        computed = "not verified"  # the evidence passes, but does not cover the requirement
     fingerprint = requirement_fingerprint(req)
     reasons = baseline.changes(req.id, fingerprint, inputs)
     verdict = computed
     accepted = baseline.entries.get(req.id)
-    if accepted is not None and not reasons and not problems and computed == "not verified" \
-            and links and all(link.status in ("pending", "pass") for link in links):
+    if accepted is not None and not reasons and not problems and not uncovered \
+            and computed == "not verified" and links \
+            and all(link.status in ("pending", "pass") for link in links):
         verdict = accepted.verdict  # a person accepted the inspection/review
         for link in links:
             if link.status == "pending":
@@ -126,9 +143,27 @@ def _verdict(file: str, document: str | None, entry: Entry, store: ArtifactStore
                 link.detail = f"{link.method}: accepted (verified.json)"
     if reasons and links:
         verdict = "suspect"
+    why_not = _why_not(links, uncovered) if "not verified" in (verdict, computed) else []
+    synthetic = any(link.synthetic and link.status in ("pass", "fail") for link in links)
     return RequirementVerdict(req.id, file, document, req.kind, req.title, req.text, verdict,
                               computed, links, fingerprint, inputs, list(req.derived_from),
-                              reasons, entry=entry, problems=problems)
+                              reasons, entry=entry, problems=problems, why_not=why_not,
+                              synthetic_evidence=synthetic)
+
+
+def _why_not(links: list[LinkOutcome], uncovered: list[str]) -> list[str]:
+    """Why an evaluation gives *not verified*: no link, a link that cannot be evaluated, an
+    inspection or review waiting for a person, a stated field no link checks."""
+    if not links:
+        return ["no verification link (verified_by)"]
+    reasons = []
+    for link in links:
+        if link.status == "error":
+            reasons.append(f"{link.artifact or link.method}: {link.detail}")
+        elif link.status == "pending":
+            reasons.append(link.detail)
+    reasons += [f"{name} not checked by any link" for name in uncovered]
+    return reasons
 
 
 def verify_project(paths: Sequence[str | Path] | None = None, *,
@@ -168,7 +203,8 @@ def verify_project(paths: Sequence[str | Path] | None = None, *,
     _link_children(verdicts)
     result = VerificationResult(check, verdicts, store.analyses, store.evidence, findings,
                                 baseline, store.ran, store.reused, store.campaigns,
-                                store.campaigns_ran, store.campaigns_reused)
+                                store.campaigns_ran, store.campaigns_reused,
+                                dict(store.cache.reasons))
     if accept:
         accept_verdicts(result, accept_ids)
     return result
@@ -203,6 +239,9 @@ def accept_verdicts(result: VerificationResult, ids: Sequence[str] | None = None
         if not verdict.links or verdict.problems or any(link.status == "error"
                                                         for link in verdict.links):
             continue
+        if verdict.entry is not None and uncovered_fields(verdict.entry.requirement,
+                                                          verdict.links):
+            continue  # a stated field no link checks: nothing to accept
         # A failed evaluation stays failed; what is left pending is a person's sign-off.
         accepted = "failed" if verdict.computed == "failed" else "verified"
         baseline.entries[verdict.id] = Accepted(verdict.fingerprint, dict(verdict.inputs),

@@ -36,7 +36,9 @@ def test_bundled_vls1_project_verifies(project: Path) -> None:
     assert by_id["VLS-SYS-1"].children == ["VLS-TVC-1", "VLS-TVC-2", "VLS-TVC-4",
                                            "VLS-TVC-5", "VLS-TVC-6", "VLS-TVC-7"]
     assert result.exit_status == 0
-    assert set(by_id["VLS-TVC-2"].inputs) == {"analyses/vls1.yaml", "evidence/vls1_step_3deg.csv"}
+    assert set(by_id["VLS-TVC-2"].inputs) == {"analyses/vls1.yaml", "evidence/vls1_step_3deg.csv",
+                                              "analyses/vls1.yaml#dispersions"}  # a campaign
+    assert set(by_id["VLS-TVC-1"].inputs) == {"analyses/vls1.yaml"}  # six steps only
 
 
 def test_failed_verdict_carries_the_numbers(project: Path) -> None:
