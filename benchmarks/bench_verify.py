@@ -3,6 +3,9 @@
 Targets (issue 4): verify with the analyses cached under 3 s; the HTML and the Excel report
 under 5 s each; memory under 1 GB. Each step runs in its own process (after one warm-up run
 that fills the analysis cache), so that its time and peak memory are its own.
+Issue 12: the HTML report at most 5 MB (baseline: 15.4 MB, every row and section as markup),
+opened by headless Chromium with the matrix visible in under 2 s (when chromium and
+chromedriver are installed).
 Run: python benchmarks/bench_verify.py [--files 100] [--per-file 100]
 """
 
@@ -94,7 +97,41 @@ def main() -> None:
         print(f"Excel workbook                         : {xlsx['report']:6.2f} s  "
               f"(target < 5 s)   peak {xlsx['rss_mb']:.0f} MB (target < 1024 MB)")
         sizes = {p.name: p.stat().st_size / 1e6 for p in (folder / "out").glob("*.*")}
-        print("sizes: " + ", ".join(f"{k} {v:.1f} MB" for k, v in sorted(sizes.items())))
+        print("sizes: " + ", ".join(f"{k} {v:.1f} MB" for k, v in sorted(sizes.items()))
+              + f"  (report.html target <= 5 MB; baseline 15.4 MB: "
+              f"{15.4 / sizes['report.html']:.1f}x smaller)")
+        opened = open_in_chromium(folder / "out" / "report.html")
+        if opened is not None:
+            print(f"report.html in headless Chromium: matrix visible after {opened:.2f} s "
+                  "(target < 2 s)")
+
+
+def open_in_chromium(report: Path) -> float | None:
+    """Seconds from navigation to the first matrix row on screen (None: no browser)."""
+    chromium = shutil.which("chromium") or shutil.which("chromium-browser")
+    driver_path = shutil.which("chromedriver")
+    if chromium is None or driver_path is None:
+        print("report.html in headless Chromium: skipped (chromium/chromedriver not installed)")
+        return None
+    from selenium import webdriver
+    from selenium.webdriver.chrome.service import Service
+    from selenium.webdriver.common.by import By
+
+    options = webdriver.ChromeOptions()
+    options.binary_location = chromium
+    for flag in ("--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
+                 f"--user-data-dir={report.parent / 'profile'}"):
+        options.add_argument(flag)
+    driver = webdriver.Chrome(service=Service(driver_path), options=options)
+    try:
+        driver.get("about:blank")
+        start = time.perf_counter()
+        driver.get(report.as_uri())
+        row = driver.find_element(By.CSS_SELECTOR, "#matrix-table tbody tr")
+        assert row.is_displayed()
+        return time.perf_counter() - start
+    finally:
+        driver.quit()
 
 
 if __name__ == "__main__":

@@ -28,7 +28,8 @@ def campaign_svgs(record: CampaignRecord) -> dict[str, str]:
         values = [v for v, _ in dist.cdf]
         fractions = [100 * f for _, f in dist.cdf]
         cumulative.step(values, fractions, where="post", color="#4c78a8")
-        for level, name in ((50, "p50"), (99.7, "p99_7")):
+        tail = dist.tail_levels[-1]  # the conservative side: p99.7, or p0.3
+        for level, name in ((50, "p50"), (float(tail[1:].replace("_", ".")), tail)):
             value = record.value(f"campaign.{name}.{dist.metric}")
             if value is not None:
                 cumulative.axvline(value, color="k", linestyle=":", linewidth=0.8)

@@ -8,7 +8,8 @@ from collections import Counter
 from reqtool.load.quantities import format_number
 from reqtool.report.campaign_plots import campaign_svgs
 from reqtool.report.envelope_plot import envelope_svg
-from reqtool.report.report_data import ReportData, requirement_values, unit_of
+from reqtool.report.html_data import page_json
+from reqtool.report.report_data import ReportData, unit_of
 from reqtool.verify.runner import VERDICTS
 
 
@@ -20,10 +21,13 @@ def render_html(data: ReportData, title: str = "reqtool project") -> str:
     environment = jinja2.Environment(
         loader=jinja2.FileSystemLoader(str(resources.files("reqtool.templates"))),
         autoescape=True, undefined=jinja2.StrictUndefined, keep_trailing_newline=True)
+    environment.filters["format_level"] = lambda level, metric: f"campaign.{level}.{metric}"
     template = environment.get_template("report.html.j2")
+    script = resources.files("reqtool.templates").joinpath("report.js").read_text("utf-8")
     severity = Counter(f.severity.label for f in data.findings)
     return template.render(
         data=data, result=data.result, title=title, verdict_names=VERDICTS,
+        page_json=page_json(data), script=script.replace("</", "<\\/"),
         severity_counts={k: severity.get(k, 0) for k in ("error", "warning", "info")},
         envelope_svg=envelope_svg(data.result.check.documents),
         analyses=sorted(data.result.analyses.items()),
@@ -32,5 +36,5 @@ def render_html(data: ReportData, title: str = "reqtool project") -> str:
                         for key, record in data.result.campaigns.items()},
         unit=unit_of,
         fmt=lambda value: format_number(float(value), 4),
-        values=lambda v: requirement_values(v.entry.requirement if v.entry else None),
+        percent=lambda value: "—" if value is None else format_number(float(value), 4),
     )

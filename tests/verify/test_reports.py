@@ -2,15 +2,15 @@
 
 from __future__ import annotations
 
-import os
-import shutil
 from collections.abc import Callable
 from pathlib import Path
 
 import pytest
 
+from reqtool.load.quantities import format_number
 from reqtool.report.writer import write_reports
 from reqtool.verify.runner import verify_project
+from tests.verify.browser import chromium
 
 Cli = Callable[..., tuple[int, str, str]]
 HOSTILE_TITLE = '=HYPERLINK("http://evil.invalid","x") <script>alert(1)</script>'
@@ -45,7 +45,8 @@ def test_html_is_deterministic_self_contained_and_escaped(
     text = html.decode()
     assert "2023-11-14 22:13:20 UTC" in text
     assert "<script>alert(1)</script>" not in text
-    assert "&lt;script&gt;alert(1)&lt;/script&gt;" in text
+    assert "\\u003cscript\\u003ealert(1)\\u003c/script\\u003e" in text  # data, not markup
+    assert text.count("<script") == 2  # the page's data and its own script
     assert "http://" not in text.replace("http://www.w3.org", "").replace(
         "http://purl.org", "").replace("http://creativecommons.org", "").replace(
         "http://evil.invalid", "")  # nothing fetched from a network: no external resources
@@ -87,46 +88,65 @@ def test_workbook_reads_back(hostile: Path, tmp_path: Path) -> None:
     assert any(r[3] == "measured_slew_rate_deg_s" and r[1] == "yes" for r in evidence)
 
 
-def _chromium() -> str | None:
-    return shutil.which("chromium") or shutil.which("chromium-browser")
-
-
-def test_report_in_headless_chromium(project: Path, tmp_path: Path) -> None:
-    if _chromium() is None or shutil.which("chromedriver") is None:
-        if os.environ.get("CI"):
-            pytest.fail("chromium and chromedriver must be installed in CI (.ci/run does it)")
-        pytest.skip("chromium/chromedriver not installed (apt-get install chromium "
-                    "chromium-driver)")
-    from selenium import webdriver
-    from selenium.webdriver.chrome.service import Service
+def test_report_in_headless_chromium(hostile: Path, tmp_path: Path) -> None:
     from selenium.webdriver.common.by import By
     from selenium.webdriver.support.ui import Select
 
-    write_reports(verify_project([project / "requirements"]), tmp_path, ("html",))
-    options = webdriver.ChromeOptions()
-    options.binary_location = _chromium() or ""
-    for flag in ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
-                 "--no-first-run", "--disable-background-networking",
-                 "--disable-component-update", "--disable-sync",
-                 f"--user-data-dir={tmp_path / 'profile'}"):
-        options.add_argument(flag)
-    options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
-    driver = webdriver.Chrome(service=Service(shutil.which("chromedriver")), options=options)
-    try:
+    write_reports(verify_project([hostile / "requirements"]), tmp_path, ("html",))
+    with chromium(tmp_path) as driver:
         driver.get((tmp_path / "report.html").as_uri())
-        rows = driver.find_elements(By.CSS_SELECTOR, "#matrix-table tbody tr")
-        assert len(rows) == 8
-        assert rows[0].find_element(By.TAG_NAME, "td").text == "VLS-SYS-1"
+
+        def first_cells() -> list[str]:
+            return [row.find_element(By.TAG_NAME, "td").text for row in
+                    driver.find_elements(By.CSS_SELECTOR, "#matrix-table tbody tr")]
+
+        assert len(first_cells()) == 8 and first_cells()[0] == "VLS-SYS-1"
+        assert not driver.find_element(By.ID, "matrix-pager").is_displayed()  # one page
         Select(driver.find_element(By.ID, "verdict-filter")).select_by_value("not verified")
-        visible = [r for r in rows if r.is_displayed()]
-        assert [r.find_element(By.TAG_NAME, "td").text for r in visible] == [
-            "VLS-TVC-6", "VLS-TVC-7"]
+        assert first_cells() == ["VLS-TVC-6", "VLS-TVC-7"]
         assert driver.find_element(By.ID, "shown-count").text == "2 shown"
+        reason = driver.find_element(By.CSS_SELECTOR, "#matrix-table tbody td.verdict")
+        assert "inspection: to be accepted by a person" in reason.get_attribute("title")
         Select(driver.find_element(By.ID, "verdict-filter")).select_by_value("")
         driver.find_element(By.CSS_SELECTOR, "th[data-col='3']").click()  # sort by verdict
         first = driver.find_element(By.CSS_SELECTOR, "#matrix-table tbody tr td:nth-child(4)")
         assert first.text == "not verified"
+        # The hostile title is text in the page, never markup.
+        titles = [td.text for td in driver.find_elements(
+            By.CSS_SELECTOR, "#matrix-table tbody tr td:nth-child(3)")]
+        assert HOSTILE_TITLE in titles
+        assert driver.find_elements(By.CSS_SELECTOR, "#matrix-table script") == []
+        # Synthetic evidence: a badge beside the verdict, in the matrix and the section.
+        badges = driver.find_elements(By.CSS_SELECTOR, "#req-3 h3 .badge")
+        assert [b.text for b in badges] == ["synthetic evidence"]  # VLS-TVC-2
+        section = driver.find_element(By.ID, "req-7").text  # VLS-TVC-6, an inspection
+        assert "Not verified: inspection: to be accepted by a person" in section
         errors = [e for e in driver.get_log("browser") if e["level"] in ("SEVERE", "ERROR")]
         assert errors == []
-    finally:
-        driver.quit()
+
+
+def test_campaign_table_faces_the_conservative_side(project: Path, tmp_path: Path) -> None:
+    result = verify_project([project / "requirements"], plots=False)
+    write_reports(result, tmp_path, ("html",))
+    html = (tmp_path / "report.html").read_text()
+    record = result.campaigns["analyses/vls1.yaml"]
+    lower = html[html.index('<table class="campaign-lower">'):]
+    lower = lower[:lower.index("</table>")]
+    assert "critical_wind_factor" in lower and "p0.3 lower 95 % bound" in lower
+    low = record.value("campaign.p0_3_ci_low.critical_wind_factor")
+    high = record.value("campaign.p99_7_ci_high.critical_wind_factor")
+    assert low is not None and high is not None and low < high
+    shown = format_number(low, 4)
+    assert f'title="campaign.p0_3_ci_low.critical_wind_factor">{shown}<' in lower
+    assert "p99_7" not in lower  # the upper tail of a lower-bounded quantity is not shown
+    upper = html[html.index('<table class="campaign-upper">'):]
+    upper = upper[:upper.index("</table>")]
+    assert "required_slew_rate_deg_s" in upper and "critical_wind_factor" not in upper
+    assert "p99.7 upper 95 % bound" in upper
+    # Probabilities in % as the terminal prints them, from the same numbers.
+    percent = record.value("campaign.p_saturated_ci_high_percent")
+    assert percent is not None and 0 < percent < 100
+    probability = record.value("campaign.p_saturated_percent")
+    assert probability is not None
+    assert f"P(saturation at β_max) = {format_number(probability, 4)} %" in html
+    assert f"–{format_number(percent, 4)} %)" in html
