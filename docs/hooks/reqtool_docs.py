@@ -1,15 +1,24 @@
-"""MkDocs hook: the reference pages are generated from the code at build time, so they cannot rot.
+"""The reference pages, generated from the code: committed in the repository (so that they
+read complete there) and regenerated at every ``mkdocs build`` (so that the site cannot rot).
 
-* ``<!-- reqtool:format-reference -->`` becomes the format reference, rendered from the pydantic
-  models of ``reqtool.load.model`` (fields, types, canonical units, descriptions).
-* ``<!-- reqtool:readme-section NAME -->`` becomes the section ``## NAME`` of ``README.md``.
-* ``<!-- reqtool:rule-reference -->`` becomes the rule reference: every rule of
-  ``reqtool.check.rules.RULES`` with its documentation, its example document from
-  ``docs/examples/rules/<rule>.yaml`` and what reqtool prints for it, produced by running the
-  example's own ``# Run:`` command on a copy of that folder.
+Each generated part of a page sits between a start and an end marker::
 
-The test suite (``tests/docs``) builds the site with ``mkdocs build --strict`` and checks the
-examples and the generated text independently of this hook.
+    <!-- reqtool:format-reference -->
+    ...generated text, committed...
+    <!-- /reqtool:format-reference -->
+
+* ``reqtool:format-reference`` is the format reference, rendered from the pydantic models of
+  ``reqtool.load.model`` (fields, types, canonical units, descriptions).
+* ``reqtool:readme-section NAME`` is the section ``## NAME`` of ``README.md``.
+* ``reqtool:rule-reference`` is the rule reference: every rule of ``reqtool.check.rules.RULES``
+  with its documentation, its example document from ``docs/examples/rules/<rule>.yaml`` and
+  what reqtool prints for it, produced by running the example's own ``# Run:`` command on a
+  copy of that folder.
+
+``python docs/hooks/reqtool_docs.py`` rewrites the generated parts of the pages in place
+(``--check``: only report the stale ones, exit status 1). The test suite (``tests/docs``)
+fails when a committed page differs from what the code generates, and builds the site with
+``mkdocs build --strict``; at build time the markers are removed from the page.
 """
 
 from __future__ import annotations
@@ -34,11 +43,11 @@ from reqtool.load.model import QuantityField
 from reqtool.load.quantities import KINDS
 
 DOCS = Path(__file__).resolve().parents[1]
+GENERATED_PAGES = ("reference/format.md", "reference/rules.md", "design.md")
 README = DOCS.parent / "README.md"
 EXAMPLES = DOCS / "examples" / "rules"
-FORMAT_MARK = "<!-- reqtool:format-reference -->"
-RULES_MARK = "<!-- reqtool:rule-reference -->"
-README_MARK = re.compile(r"<!-- reqtool:readme-section (.+?) -->")
+START = re.compile(r"^<!-- reqtool:(format-reference|rule-reference|readme-section [^>]+?) -->\n",
+                   re.M)
 RUN_LINE = re.compile(r"^# Run: (reqtool (check|verify) (\S+\.yaml))$", re.M)
 INFO_RULES = frozenset(name for name, rule in RULES.items() if rule.severity.label == "info")
 
@@ -174,7 +183,10 @@ def run_examples() -> dict[str, tuple[str, int, str]]:
                         status = main([*shlex.split(command)[1:], *extra])
                     except SystemExit as exc:
                         status = int(exc.code or 0)
-                results[path.stem] = (command, status, buffer.getvalue())
+                printed = buffer.getvalue()  # the same text whatever the temporary folder
+                for folder in {str(copy.resolve()), str(copy)}:
+                    printed = printed.replace(folder + "/", "")
+                results[path.stem] = (command, status, printed)
     return results
 
 
@@ -212,9 +224,70 @@ def readme_section(title: str) -> str:
 # ------------------------------------------------------------------------------ the MkDocs hook
 
 
+def generated(what: str) -> str:
+    """The generated text of a marker's ``what`` (``format-reference``, ``readme-section X``)."""
+    if what == "format-reference":
+        return format_reference()
+    if what == "rule-reference":
+        return rule_reference()
+    return readme_section(what.removeprefix("readme-section "))
+
+
+def regenerate(markdown: str) -> str:
+    """``markdown`` with every generated part made fresh (a start marker without an end
+    marker gets its part and the end marker)."""
+    out, position = [], 0
+    for start in START.finditer(markdown):
+        if start.start() < position:
+            continue  # a marker inside a part being replaced (cannot happen: parts are ours)
+        what = start[1]
+        end_marker = f"<!-- /reqtool:{what} -->\n"
+        end = markdown.find(end_marker, start.end())
+        out += [markdown[position:start.end()], generated(what).rstrip("\n") + "\n",
+                end_marker]
+        position = start.end() if end < 0 else end + len(end_marker)
+    out.append(markdown[position:])
+    return "".join(out)
+
+
+def strip_markers(markdown: str) -> str:
+    """The page as the site shows it: without the marker comments."""
+    return re.sub(r"^<!-- /?reqtool:[^>]*-->\n", "", markdown, flags=re.M)
+
+
 def on_page_markdown(markdown: str, page: Any, config: Any, files: Any) -> str:
-    if FORMAT_MARK in markdown:
-        markdown = markdown.replace(FORMAT_MARK, format_reference())
-    if RULES_MARK in markdown:
-        markdown = markdown.replace(RULES_MARK, rule_reference())
-    return README_MARK.sub(lambda found: readme_section(found[1]), markdown)
+    return strip_markers(regenerate(markdown))
+
+
+def stale_pages(write: bool = False) -> list[str]:
+    """The generated pages whose committed text differs from what the code generates
+    (rewritten in place, atomically, when ``write``)."""
+    from reqtool.atomic_write import write_atomic
+
+    stale = []
+    for name in GENERATED_PAGES:
+        path = DOCS / name
+        text = path.read_text(encoding="utf-8")
+        fresh = regenerate(text)
+        if fresh != text:
+            stale.append(f"docs/{name}")
+            if write:
+                write_atomic(path, fresh)
+    return stale
+
+
+def main(argv: list[str] | None = None) -> int:
+    import argparse
+
+    parser = argparse.ArgumentParser(description="Regenerate the reference pages of the docs.")
+    parser.add_argument("--check", action="store_true",
+                        help="only list the stale pages; exit status 1 if there is one")
+    args = parser.parse_args(argv)
+    stale = stale_pages(write=not args.check)
+    for name in stale:
+        print(f"{'stale' if args.check else 'regenerated'}: {name}")
+    return 1 if args.check and stale else 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
