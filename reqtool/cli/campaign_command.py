@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import sys
 import time
+from pathlib import Path
 from typing import Any
 
 FORMATS = ("text", "json")
@@ -87,4 +89,9 @@ def run(args: argparse.Namespace) -> int:
         print(f"reqtool: interrupted; the statistics above cover {result.done} of "
               f"{result.requested} runs", file=sys.stderr)
         return EXIT_INTERRUPTED
+    if args.runs is None and args.seed is None and args.chunk is None:  # verify's campaign
+        from reqtool.verify.analysis_cache import record_campaign
+
+        with contextlib.suppress(OSError):  # a read-only project: the results are printed
+            record_campaign(Path(args.path), plan.seed, result)
     return 0

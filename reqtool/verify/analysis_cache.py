@@ -24,6 +24,7 @@ from reqtool import __version__
 from reqtool.atomic_write import write_atomic
 from reqtool.load.diagnostics import SourceError
 from reqtool.verify.baseline import DISPERSIONS, file_fingerprint, input_label
+from reqtool.verify.campaign_results import CampaignRecord, campaign_record
 
 
 @dataclass(slots=True)
@@ -192,7 +193,9 @@ class AnalysisCache:
         latest[kind] = {"inputs": inputs, "plots": plots}
         write_atomic(self._latest_path(key), json.dumps(latest, sort_keys=True) + "\n")
 
-    def remember_campaign(self, key: str, inputs: dict[str, str]) -> None:
+    def store_campaign(self, key: str, inputs: dict[str, str], record: CampaignRecord) -> None:
+        write_atomic(self.campaign_path(key, inputs),
+                     json.dumps(record.to_json(), sort_keys=True) + "\n")
         self._remember(key, "campaign", inputs)
 
     def why_rerun(self, key: str, kind: str, inputs: dict[str, str], *, plots: bool = False
@@ -216,26 +219,48 @@ class AnalysisCache:
         return reasons or ["the cached result is missing or unreadable"]
 
 
+def project_cache(path: Path) -> tuple[AnalysisCache, str, Any] | None:
+    """The cache of the project holding the analysis file ``path``, the file's key in it and
+    the loaded analysis; None when it is outside the project or does not load."""
+    from reqtool.analyze import load_analysis
+    from reqtool.check.runner import resolve_config
+
+    try:
+        config = resolve_config([path], None)
+    except SourceError:
+        return None  # a project config that does not read: verify will say so
+    cache = AnalysisCache(config.root, config.root / config.output / "cache")
+    try:
+        key = path.resolve().relative_to(cache.root).as_posix()
+        return cache, key, load_analysis(path, key)
+    except (ValueError, SourceError):
+        return None
+
+
 def record_analysis(path: Path, result: Any, plots: dict[str, str] | None = None) -> Path | None:
     """Store the result of ``reqtool analyze`` in its project's cache, as ``reqtool verify``
     would have computed it, so that a verify after an analyze runs nothing. Returns the
     cache file, or None when the analysis file is outside the project."""
-    from reqtool.analyze import load_analysis
     from reqtool.analyze.campaign_output import finite_json
-    from reqtool.check.runner import resolve_config
 
-    config = resolve_config([path], None)
-    cache = AnalysisCache(config.root, config.root / config.output / "cache")
-    try:
-        key = path.resolve().relative_to(cache.root).as_posix()
-    except ValueError:
+    found = project_cache(path)
+    if found is None:
         return None
-    try:
-        analysis = load_analysis(path, key)
-    except SourceError:
-        return None
+    cache, key, analysis = found
     inputs = cache.six_step_inputs(path, key, analysis)
     record = AnalysisRecord(key, result.title, result.fingerprint,
                             finite_json(result.steps_dict()), inputs, dict(plots or {}))
     cache.store_analysis(path, record)
     return cache.analysis_path(path, key)
+
+
+def record_campaign(path: Path, seed: int, result: Any) -> Path | None:
+    """Store a finished ``reqtool campaign`` run with the file's own runs and seed in its
+    project's cache, where ``reqtool verify`` looks for that campaign."""
+    found = project_cache(path)
+    if found is None or result.interrupted:
+        return None
+    cache, key, analysis = found
+    inputs = cache.campaign_inputs(path, key, cache.six_step_inputs(path, key, analysis))
+    cache.store_campaign(key, inputs, campaign_record(key, seed, result, inputs))
+    return cache.campaign_path(key, inputs)

@@ -4,16 +4,14 @@ project folder."""
 
 from __future__ import annotations
 
-import json
 from collections.abc import Callable
 from pathlib import Path
 from typing import TypeVar
 
-from reqtool.atomic_write import write_atomic
 from reqtool.load.diagnostics import SourceError
 from reqtool.verify.analysis_cache import AnalysisCache, AnalysisRecord
 from reqtool.verify.baseline import input_fingerprint
-from reqtool.verify.campaign_results import CampaignRecord, distributions, flatten
+from reqtool.verify.campaign_results import CampaignRecord, campaign_record
 from reqtool.verify.evidence import Evidence, read_evidence
 
 __all__ = ["AnalysisRecord", "ArtifactError", "ArtifactStore", "resolve_artifact"]
@@ -162,8 +160,7 @@ class ArtifactStore:
         except (ValueError, KeyError, TypeError):
             self.cache.reasons[f"campaign {key}"] = self.cache.why_rerun(key, "campaign", inputs)
             record = self._run_campaign(path, key, inputs)
-            write_atomic(cache, json.dumps(record.to_json(), sort_keys=True) + "\n")
-            self.cache.remember_campaign(key, inputs)
+            self.cache.store_campaign(key, inputs, record)
             self.campaigns_ran += 1
             return record
         self.campaigns_reused += 1
@@ -179,5 +176,4 @@ class ArtifactStore:
             raise SourceError(key, f"the campaign cannot run: {exc}") from None
         if result.interrupted:
             raise KeyboardInterrupt
-        return CampaignRecord(key, result.done, plan.seed, flatten(result.summary()),
-                              distributions(result), inputs=inputs)
+        return campaign_record(key, plan.seed, result, inputs)

@@ -87,6 +87,12 @@ class CampaignRecord:
                     for d in data["distributions"]], cached=True, inputs=dict(inputs or {}))
 
 
+def campaign_record(key: str, seed: int, result: Any, inputs: dict[str, str]) -> CampaignRecord:
+    """The record of a finished campaign ``result`` (of ``reqtool.analyze.campaign``)."""
+    return CampaignRecord(key, result.done, seed, flatten(result.summary()),
+                          distributions(result), inputs=dict(inputs))
+
+
 def _finite(value: Any) -> float | None:
     if isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value):
         return float(value)
