@@ -248,6 +248,7 @@ def accept_verdicts(result: VerificationResult, ids: Sequence[str] | None = None
                                                 accepted)
         verdict.verdict = accepted
         verdict.suspect_reasons = []
+        verdict.why_not = []  # what was pending is now signed off
         count += 1
     write_atomic(baseline.path, baseline.to_json())
     return count

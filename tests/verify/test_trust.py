@@ -59,8 +59,11 @@ def test_stated_fields_leave_out_conditions(project: Path) -> None:
     assert stated_fields(by_id["VLS-TVC-7"]) == ["gain_margin", "phase_margin"]
     assert stated_fields(by_id["VLS-SYS-1"]) == ["wind_factor"]
     # A review covers both margins once accepted; nothing else is asked of it.
-    verify_project([project / "requirements"], plots=False, accept=True)
-    assert _by_id(project)["VLS-TVC-7"].verdict == "verified"  # type: ignore[attr-defined]
+    accepted = verify_project([project / "requirements"], plots=False, accept=True)
+    review = next(v for v in accepted.verdicts if v.id == "VLS-TVC-7")
+    assert review.verdict == "verified" and review.reasons == []
+    again = _by_id(project)["VLS-TVC-7"]
+    assert again.verdict == "verified" and again.reasons == []  # type: ignore[attr-defined]
 
 
 def test_an_uncovered_field_is_not_accepted(project: Path) -> None:
