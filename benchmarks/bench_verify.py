@@ -124,7 +124,9 @@ def open_in_chromium(report: Path) -> float | None:
         options.add_argument(flag)
     driver = webdriver.Chrome(service=Service(driver_path), options=options)
     try:
-        driver.get("about:blank")
+        blank = report.parent / "blank.html"  # start the browser's file:// renderer first
+        blank.write_text("<!DOCTYPE html><title>blank</title>", encoding="utf-8")
+        driver.get(blank.as_uri())
         start = time.perf_counter()
         driver.get(report.as_uri())
         row = driver.find_element(By.CSS_SELECTOR, "#matrix-table tbody tr")

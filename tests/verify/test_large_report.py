@@ -64,7 +64,9 @@ def test_large_report_opens_fast_and_pages_filters_sorts_all(large_report: Path,
     from selenium.webdriver.support.ui import Select
 
     with chromium(tmp_path) as driver:
-        driver.get("about:blank")
+        blank = tmp_path / "blank.html"  # start the browser's file:// renderer first
+        blank.write_text("<!DOCTYPE html><title>blank</title>", encoding="utf-8")
+        driver.get(blank.as_uri())
         start = time.perf_counter()
         driver.get(large_report.as_uri())
         rows = driver.find_elements(By.CSS_SELECTOR, "#matrix-table tbody tr")
