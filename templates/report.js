@@ -60,7 +60,8 @@
   var filter = document.getElementById("verdict-filter");
   var search = document.getElementById("matrix-search");
   var shown = document.getElementById("shown-count");
-  var matrixPager = document.getElementById("matrix-pager");
+  var matrixPagers = [document.getElementById("matrix-pager"),
+                      document.getElementById("matrix-pager-bottom")];
   var columns = raw.columns.length;
   var collator = new Intl.Collator(undefined, {numeric: true});
   var state = {rows: requirements.slice(), page: 0, sortCol: null, ascending: true};
@@ -110,8 +111,10 @@
     body.textContent = "";
     body.appendChild(fragment);
     shown.textContent = state.rows.length + " shown";
-    pager(matrixPager, state.page, pages, state.rows.length, MATRIX_PAGE,
-          function (page) { state.page = page; renderMatrix(); });
+    matrixPagers.forEach(function (node) {
+      pager(node, state.page, pages, state.rows.length, MATRIX_PAGE,
+            function (page) { state.page = page; renderMatrix(); });
+    });
   }
   var sortKeys = [function (r) { return r.id; }, function (r) { return r.kind; },
                   function (r) { return r.title || ""; },

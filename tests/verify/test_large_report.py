@@ -80,6 +80,8 @@ def test_large_report_opens_fast_and_pages_filters_sorts_all(large_report: Path,
         assert shown.text == "10000 shown"
         pager = driver.find_element(By.ID, "matrix-pager")
         assert "1–100 of 10000" in pager.text
+        bottom = driver.find_element(By.ID, "matrix-pager-bottom")
+        assert bottom.text == pager.text  # the same pager below the table
         pager.find_element(By.CSS_SELECTOR, "button[data-step='1']").click()
         first = driver.find_element(By.CSS_SELECTOR, "#matrix-table tbody tr td")
         assert first.text == "G1-SYS"  # page 2: the second document begins at row 101
