@@ -289,7 +289,12 @@ class AnalysisSpec(_Strict):
 
 def load_spec(path: Path | str, display: str | None = None) -> tuple[AnalysisSpec, LoadedYaml]:
     """Read and validate an analysis file; raise ``SourceError`` on the first defect."""
-    loaded = read_yaml(path, display=display)
+    return validate_spec(read_yaml(path, display=display))
+
+
+def validate_spec(loaded: LoadedYaml) -> tuple[AnalysisSpec, LoadedYaml]:
+    """Validate parsed YAML as an analysis file (format, units, tables), without running it;
+    raise ``SourceError`` on the first defect."""
     if not isinstance(loaded.data, dict):
         raise SourceError(loaded.file, "an analysis file is a mapping with 'analysis:', "
                           "'vehicle:', 'trajectory:', ...", loaded.position(()))

@@ -176,19 +176,22 @@ class _DocumentCheck:
                           {"amplitude_deg": amplitude, "vector_angle_deg": s.vector_angle_deg},
                           position=where)
             if s.slew_rate_deg_s is not None and reach is not None:
+                lower = f"{format_number(floor_to_digits(reach, 3), 3)} deg"
                 fix = (f"At {_rate(s.slew_rate_deg_s, 4)}, {format_number(f, 4)} Hz is reachable "
                        f"up to {_deg(reach, 3)} (Eq. 3): lower the amplitude to "
-                       f"{format_number(floor_to_digits(reach, 3), 3)} deg, the bandwidth to "
+                       f"{lower}, the bandwidth to "
                        f"{format_number(floor_to_digits(eq.envelope_frequency(s.slew_rate_deg_s, amplitude), 3), 3)} Hz, "  # noqa: E501
                        f"or raise ω_SR to {_rate(need)}.")
                 self.slew_excess("bandwidth-exceeds-slew-rate", entry,
                                  f"bandwidth {_written(req.min)} at {_deg(amplitude, 4)}", need,
-                                 where, fix, {"frequency_hz": f, "amplitude_deg": amplitude})
+                                 where, fix, {"frequency_hz": f, "amplitude_deg": amplitude,
+                                              "suggested_amplitude": lower})
 
     def without_amplitude(self, entry: Entry, req: Bandwidth, reach: float | None,
                           need: float | None) -> None:
         s = self.summary
         notes: list[str] = []
+        suggestion: dict[str, str] = {}
         if need is not None and s.vector_angle_deg is not None:
             line = (f"At β_max = {_deg(s.vector_angle_deg, 4)} it would need a slew rate of "
                     f"{_rate(need)} (Eq. 2)")
@@ -197,12 +200,12 @@ class _DocumentCheck:
                          f"{_rate(s.slew_rate_deg_s, 4)} of {s.slew_rate_requirement}")
             notes.append(line + ".")
         if reach is not None:
-            safe = floor_to_digits(reach, 2)
+            suggestion["suggested_amplitude"] = f"{format_number(floor_to_digits(reach, 2), 2)} deg"
             frequency = format_number(req.min.value, 4)
             notes.append(
                 f"With ω_SR = {_rate(s.slew_rate_deg_s or 0, 4)}, {frequency} "
                 f"Hz is reachable up to {_deg(reach)} (Eq. 3). State the amplitude, e.g. "
-                f"`amplitude: {format_number(safe, 2)} deg`.")
+                f"`amplitude: {suggestion['suggested_amplitude']}`.")
         else:
             notes.append("State the amplitude at which the bandwidth holds, e.g. "
                          "`amplitude: 0.5 deg`; with a slew rate requirement reqtool "
@@ -210,7 +213,7 @@ class _DocumentCheck:
         self.emit("bandwidth-without-amplitude", entry,
                   f"bandwidth {_written(req.min)} has no amplitude.", tuple(notes),
                   {"frequency_hz": req.min.value, "max_amplitude_deg": reach,
-                   "required_slew_rate_at_vector_angle_deg_s": need})
+                   "required_slew_rate_at_vector_angle_deg_s": need, **suggestion})
 
     def duty_cycles(self) -> None:
         s = self.summary

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import difflib
 from collections.abc import Iterable
+from typing import Any
 
 from reqtool.check.config import CheckConfig
 from reqtool.check.rules import RULES
@@ -16,12 +17,12 @@ def check_project(documents: Iterable[LoadedDocument], config: CheckConfig) -> l
     findings: list[Finding] = []
 
     def emit(rule: str, decl: DeclaredId, message: str, position: object = None,
-             notes: tuple[str, ...] = ()) -> None:
+             notes: tuple[str, ...] = (), data: dict[str, Any] | None = None) -> None:
         level = config.severity(rule, RULES[rule].severity)
         if level is not None:
             findings.append(Finding(rule, level, decl.file, message, requirement=decl.id,
                                     position=position or decl.position,  # type: ignore[arg-type]
-                                    notes=notes))
+                                    notes=notes, data=data or {}))
 
     first: dict[str, DeclaredId] = {}
     declared: list[DeclaredId] = [d for doc in documents for d in doc.ids]
@@ -43,7 +44,8 @@ def check_project(documents: Iterable[LoadedDocument], config: CheckConfig) -> l
                     "check the id, or include its document in the checked paths"
                 emit("unknown-link", decl,
                      f"derived_from '{parent}' names no requirement of the project; {hint}",
-                     position)
+                     position, data={"link": parent, **({"suggestion": close[0]} if close
+                                                         else {})})
     for cycle in _cycles({d.id: [p for p, _ in d.parents if p in first and p != d.id]
                           for d in first.values()}):
         decl = first[cycle[0]]

@@ -130,23 +130,32 @@ def check_paths(paths: Sequence[str | Path] | None = None, *,
         result.loaded.append(doc)
     per_file: dict[str, list[Finding]] = {}
     for doc in result.loaded:
-        summary, findings = check_document(doc, config)
+        summary, findings = document_findings(doc, config)
         result.documents.append(summary)
-        kept = []
-        for finding in doc.findings:
-            level = config.severity(finding.rule, finding.severity)
-            if level is not None:
-                finding.severity = level
-                kept.append(finding)
-        per_file[doc.file] = kept + findings
+        per_file[doc.file] = findings
     for finding in check_project(result.loaded, config):
         per_file.setdefault(finding.file, []).append(finding)
     for doc in result.loaded:
-        result.findings.extend(sorted(per_file.get(doc.file, []), key=_order))
+        result.findings.extend(sorted(per_file.get(doc.file, []), key=finding_order))
     return result
 
 
-def _order(finding: Finding) -> tuple[bool, int, int]:
+def document_findings(doc: LoadedDocument, config: CheckConfig
+                      ) -> tuple[DocumentSummary, list[Finding]]:
+    """One document's own findings: those of loading it (re-levelled by the config) and
+    of the per-document rules. Project-wide rules (``check_project``) come on top."""
+    summary, findings = check_document(doc, config)
+    kept = []
+    for finding in doc.findings:
+        level = config.severity(finding.rule, finding.severity)
+        if level is not None:
+            finding.severity = level
+            kept.append(finding)
+    return summary, kept + findings
+
+
+def finding_order(finding: Finding) -> tuple[bool, int, int]:
+    """The order findings of one file are reported in: by position, document-level last."""
     if finding.position is None:
         return (True, 0, 0)
     return (False, finding.position.line, finding.position.column)

@@ -156,9 +156,14 @@ def find_fixes(path: Path, display: str) -> FileFixes:
     """The safe fixes of one document (raises ``SourceError`` if it cannot be parsed)."""
     with open(path, "rb") as handle:
         raw = handle.read(MAX_FILE_BYTES + 1)
-    text = decode_text(raw, display)
+    return find_text_fixes(decode_text(raw, display), display, path)
+
+
+def find_text_fixes(text: str, display: str, path: Path | None = None) -> FileFixes:
+    """The safe fixes of a document's text, e.g. an editor's unsaved buffer (raises
+    ``SourceError`` if it cannot be parsed)."""
     parse_yaml(text, display)  # the reader's safety rules first: tags, aliases, depth
-    result = FileFixes(path, display, text)
+    result = FileFixes(path or Path(display), display, text)
     for event, where in _quantity_scalars(text):
         if not _is_quantity_path(where) or event.style not in (None, "", "'", '"'):
             continue  # block scalars (| >) are left alone

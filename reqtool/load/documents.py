@@ -181,10 +181,12 @@ def _finding(error: Any, base: PathKey, loaded: LoadedYaml, req_id: str | None,
     where = ".".join(str(part) for part in loc)
     position = loaded.position((*base, *loc)) or loaded.position(base) or Position(1, 1)
     message = error["msg"]
+    data: dict[str, Any] = {}
     if kind == "extra_forbidden":
         name = str(loc[-1]) if loc else "?"
         message = f"unknown field '{name}'"
         close = difflib.get_close_matches(name, fields, n=1) if fields else []
+        data = {"field": name, "suggestion": close[0]} if close else {"field": name}
         message += f"; did you mean '{close[0]}'?" if close else (
             f"; known fields: {', '.join(fields)}" if fields else "")
     elif kind == "missing" and loc:
@@ -197,6 +199,7 @@ def _finding(error: Any, base: PathKey, loaded: LoadedYaml, req_id: str | None,
         given = error.get("input", {}).get("kind") if isinstance(error.get("input"), dict) else None
         close = difflib.get_close_matches(str(given), KIND_NAMES, n=1)
         hint = f"did you mean '{close[0]}'?" if close else f"use one of: {', '.join(KIND_NAMES)}"
+        data = {"kind": given, "suggestion": close[0]} if close else {"kind": given}
         message = f"unknown kind '{given}'; {hint}"
     elif kind == "string_type" and loc[-1:] == ("id",):
         message = f"id {error.get('input')!r} is not a string; quote it: id: '{error.get('input')}'"
@@ -210,4 +213,4 @@ def _finding(error: Any, base: PathKey, loaded: LoadedYaml, req_id: str | None,
     else:
         message = f"{where}: {message}" if where else message
     return Finding(rule, Severity.ERROR, loaded.file, message, requirement=req_id,
-                   position=position)
+                   position=position, data=data)
