@@ -91,6 +91,14 @@ class Project:
         self.buffers[path] = text
         if path not in self.members:
             self.members.append(path)
+            self.members.sort(key=self._rank)
+
+    def _rank(self, path: Path) -> tuple[int, str]:
+        """The order ``reqtool check`` reads files in: by config path, then by name."""
+        for number, folder in enumerate(self.config.paths):
+            if path.is_relative_to((self.config.root / folder).resolve()):
+                return number, str(path)
+        return len(self.config.paths), str(path)
 
     def state(self, path: Path) -> FileState | None:
         self.refresh()
@@ -108,6 +116,8 @@ class Project:
             old = self.states.get(path)
             if old is None or old.text != text:
                 self.states[path] = self._build(path, text)
+        if list(self.states) != [p for p in self.members if p in self.states]:
+            self.states = {p: self.states[p] for p in self.members if p in self.states}
 
     def _disk_text(self, path: Path) -> str | None:
         try:

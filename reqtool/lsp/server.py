@@ -88,7 +88,10 @@ class ReqtoolServer(LanguageServer):
     def publish(self, project: Project, uri: str, version: int | None) -> None:
         self.pending.pop(project.config.root, None)
         findings = project.findings()
-        for state in list(project.states.values()):
+        states = list(project.states.values())
+        edited = [s for s in states if from_fs_path(str(s.path)) == uri]
+        others = [s for s in states if from_fs_path(str(s.path)) != uri]
+        for state in [*others, *edited]:  # the edited file last: then all are up to date
             file_uri = from_fs_path(str(state.path)) or uri
             diagnostics = self.diagnostics(state, findings.get(state.path, []))
             if file_uri == uri or self.published.get(file_uri) != diagnostics:
