@@ -39,7 +39,7 @@ def check_project(documents: Iterable[LoadedDocument], config: CheckConfig) -> l
             if parent == decl.id:
                 emit("derivation-cycle", decl, f"{decl.id} is derived from itself.", position)
             elif parent not in first:
-                close = difflib.get_close_matches(parent, list(first), n=1)
+                close = difflib.get_close_matches(parent, [i for i in first if i != decl.id], n=1)
                 hint = f"did you mean '{close[0]}'?" if close else \
                     "check the id, or include its document in the checked paths"
                 emit("unknown-link", decl,

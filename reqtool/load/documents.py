@@ -200,6 +200,7 @@ def _finding(error: Any, base: PathKey, loaded: LoadedYaml, req_id: str | None,
         close = difflib.get_close_matches(str(given), KIND_NAMES, n=1)
         hint = f"did you mean '{close[0]}'?" if close else f"use one of: {', '.join(KIND_NAMES)}"
         data = {"kind": given, "suggestion": close[0]} if close else {"kind": given}
+        position = loaded.position((*base, "kind")) or position  # at the kind, not the item
         message = f"unknown kind '{given}'; {hint}"
     elif kind == "string_type" and loc[-1:] == ("id",):
         message = f"id {error.get('input')!r} is not a string; quote it: id: '{error.get('input')}'"

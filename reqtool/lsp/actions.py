@@ -108,14 +108,9 @@ def finding_action(state: FileState, finding: Finding) -> Action | None:
 
 
 def _kind_action(state: FileState, finding: Finding, old: str, new: str) -> Action | None:
-    if state.yaml is None or finding.position is None:
+    if finding.position is None:
         return None
-    index = state.item_at(finding.position.line)
-    key = state.yaml.positions.get(("requirements", index, "kind")) if index is not None \
-        else None
-    if key is None:
-        return None
-    span = value_span(state.lines, key)
+    span = value_span(state.lines, finding.position)
     if span is None:
         return None
     at = Finding(finding.rule, finding.severity, finding.file, finding.message,
