@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import asyncio
 import logging
+import math
 from pathlib import Path
 from typing import Any
 
@@ -45,6 +46,7 @@ class ReqtoolServer(LanguageServer):
         self.projects = Projects()
         self.published: dict[str, list[Any]] = {}
         self.pending: dict[Path, asyncio.TimerHandle] = {}
+        self.last_change: dict[Path, float] = {}
 
     # -- positions -------------------------------------------------------------------
     def to_client(self, lines: list[str], span: Span) -> lsp.Range:
@@ -78,11 +80,18 @@ class ReqtoolServer(LanguageServer):
             return self.projects.projects[resolved.parent], resolved
 
     def schedule(self, project: Project, uri: str, version: int | None, delay: float) -> None:
+        """Check the project after ``delay``; a change after a quiet spell (no change for
+        a debounce interval) at once, changes in quick succession once after the last."""
         key = project.config.root
+        loop = asyncio.get_running_loop()
+        now = loop.time()
+        quiet = now - self.last_change.get(key, -math.inf) >= delay
+        self.last_change[key] = now
         handle = self.pending.pop(key, None)
         if handle is not None:
             handle.cancel()
-        loop = asyncio.get_running_loop()
+        elif quiet:
+            delay = 0.0
         self.pending[key] = loop.call_later(delay, self.publish, project, uri, version)
 
     def publish(self, project: Project, uri: str, version: int | None) -> None:

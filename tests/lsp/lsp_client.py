@@ -33,6 +33,7 @@ class LspClient:
         self.responses: dict[int, Any] = {}
         self.notifications: queue.Queue[dict[str, Any]] = queue.Queue()
         self.diagnostics: dict[str, list[dict[str, Any]]] = {}
+        self.versions: dict[str, list[int | None]] = {}  # of every publish, in order
         self.lock = threading.Condition()
         self.reader = threading.Thread(target=self._read, daemon=True)
         self.reader.start()
@@ -70,6 +71,7 @@ class LspClient:
                     params = message["params"]
                     with self.lock:
                         self.diagnostics[params["uri"]] = params["diagnostics"]
+                        self.versions.setdefault(params["uri"], []).append(params.get("version"))
                 message["received"] = time.perf_counter()
                 self.notifications.put(message)
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 from tests.lsp.lsp_client import REQTOOL, LspClient, uri
@@ -102,14 +103,15 @@ def test_rapid_changes_are_debounced_into_one_check(project: Path) -> None:
         text = path.read_text(encoding="utf-8")
         file_uri = client.open(path)
         client.wait_diagnostics(file_uri, version=1)
-        for version in range(2, 7):
+        time.sleep(0.5)  # a quiet spell longer than the debounce
+        for version in range(2, 9):
             client.change(file_uri, version, text.replace("min: 10 Hz", f"min: {version} Hz"))
-        diagnostics, _ = client.wait_diagnostics(file_uri)
-        published = [diagnostics]
-        while not client.notifications.empty():
-            published.append(client.notifications.get()["params"]["diagnostics"])
-        assert len(published) == 1  # versions 2-5 were never checked
-        assert any("bandwidth 6 Hz has no amplitude" in d["message"] for d in diagnostics)
+        diagnostics, _ = client.wait_diagnostics(file_uri, version=8)
+        time.sleep(0.6)
+        # the first change after a quiet spell is checked at once (version 2), the burst
+        # after it once, after its last change: versions 3-7 were never checked
+        assert client.versions[file_uri] == [1, 2, 8]
+        assert any("bandwidth 8 Hz has no amplitude" in d["message"] for d in diagnostics)
     finally:
         client.close()
 
