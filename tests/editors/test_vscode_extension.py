@@ -28,7 +28,10 @@ const Module = require("module");
 const recorded = {};
 const vscode = {
   workspace: {
-    getConfiguration: (section) => ({ get: (key) => (section === "reqtool" && key === "server.command") ? process.argv[1] : undefined }),
+    getConfiguration: (section) => ({
+      get: (key) => (section === "reqtool" && key === "server.command")
+        ? process.argv[1] : undefined,
+    }),
     createFileSystemWatcher: (glob) => ({ glob }),
   },
 };
@@ -42,7 +45,9 @@ class LanguageClient {
 const original = Module._load;
 Module._load = function (request, parent, isMain) {
   if (request === "vscode") return vscode;
-  if (request === "vscode-languageclient/node") return { LanguageClient, TransportKind: { stdio: 0, ipc: 1 } };
+  if (request === "vscode-languageclient/node") {
+    return { LanguageClient, TransportKind: { stdio: 0, ipc: 1 } };
+  }
   return original.call(this, request, parent, isMain);
 };
 const extension = require("./extension.js");
@@ -57,7 +62,8 @@ Promise.resolve(extension.activate(context)).then(() => {
 def _node_tools() -> tuple[str, str]:
     node, npm = shutil.which("node"), shutil.which("npm")
     if node is None or npm is None:
-        message = "node and npm are needed to package the VS Code extension (.ci/run installs them)"
+        message = ("node and npm are needed to package the VS Code extension "
+                   "(.ci/run installs them)")
         if os.environ.get("CI") == "true":
             pytest.fail(message)
         pytest.skip(message)
@@ -66,7 +72,7 @@ def _node_tools() -> tuple[str, str]:
 
 @pytest.fixture(scope="module")
 def built(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    node, npm = _node_tools()
+    _, npm = _node_tools()
     folder = tmp_path_factory.mktemp("vscode") / "reqtool"
     shutil.copytree(EXTENSION, folder, ignore=shutil.ignore_patterns("node_modules", "*.vsix"))
     subprocess.run([npm, "ci", "--no-audit", "--no-fund", "--loglevel=error"], cwd=folder,
