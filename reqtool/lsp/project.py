@@ -67,11 +67,20 @@ class Project:
         self.buffers: dict[Path, str] = {}
         self.states: dict[Path, FileState] = {}
         self._stamps: dict[Path, tuple[int, int]] = {}
+        self.members: list[Path] = []
+        self.rediscover()
+
+    def rediscover(self) -> None:
+        """List the project's files again (one was created or deleted on disk)."""
+        config = self.config
         documents, _ = discover([config.root / p for p in config.paths], config)
         analyses, _ = discover([config.root / p for p in config.analyses], config)
         self.analyses = set(analyses)
-        self.members: list[Path] = list(dict.fromkeys([*documents, *analyses]))
-        self._inside = set(self.members)
+        self._inside = {*documents, *analyses}
+        opened = [p for p in self.buffers if p not in self._inside]
+        self.members = sorted(dict.fromkeys([*documents, *analyses, *opened]), key=self._rank)
+        for gone in set(self.states) - set(self.members):
+            self.states.pop(gone)
 
     def display(self, path: Path) -> str:
         try:
@@ -214,9 +223,21 @@ class Projects:
             inside = root is not None and path.is_relative_to(root)
             key = root if inside and root is not None else path.parent
         project = self.projects.get(key)
+        if project is not None and project.config.file is not None \
+                and not Path(project.config.file).is_file():
+            project = None  # its config file was deleted
         if project is None:
             config = (load_config(config_file) if config_file is not None
                       else load_config(None, root=key))
             project = Project(config)
             self.projects[key] = project
         return project
+
+    def reset(self) -> list[Project]:
+        """Read every config again (one changed), keeping the editor's buffers."""
+        buffers = {path: text for project in self.projects.values()
+                   for path, text in project.buffers.items()}
+        self.projects.clear()
+        for path, text in buffers.items():
+            self.for_file(path).set_buffer(path, text)
+        return list(self.projects.values())

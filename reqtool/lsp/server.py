@@ -50,15 +50,20 @@ class ReqtoolServer(LanguageServer):
 
     # -- positions -------------------------------------------------------------------
     def to_client(self, lines: list[str], span: Span) -> lsp.Range:
-        codec = self.workspace.position_encoding
-        start = lsp.Position(span.line, span.column)
-        end = lsp.Position(span.end_line, span.end_column)
-        if codec in (None, lsp.PositionEncodingKind.Utf32):
-            return lsp.Range(start, end)
-        from pygls.workspace.position_codec import PositionCodec
+        """A span (code-point columns) in the position encoding agreed with the client."""
+        encoding = self.workspace.position_encoding or lsp.PositionEncodingKind.Utf16
+        codec = {lsp.PositionEncodingKind.Utf16: "utf-16-le",
+                 lsp.PositionEncodingKind.Utf8: "utf-8"}.get(encoding)  # type: ignore[call-overload]
+        width = 2 if codec == "utf-16-le" else 1
 
-        with_newlines = [line + "\n" for line in lines]
-        return PositionCodec(codec).range_to_client_units(with_newlines, lsp.Range(start, end))
+        def units(line: int, column: int) -> int:
+            text = lines[line] if line < len(lines) else ""
+            if codec is None or text.isascii():
+                return column
+            return len(text[:column].encode(codec)) // width
+
+        return lsp.Range(lsp.Position(span.line, units(span.line, span.column)),
+                         lsp.Position(span.end_line, units(span.end_line, span.end_column)))
 
     def from_client(self, uri: str, position: lsp.Position) -> tuple[int, int]:
         document = self.workspace.get_text_document(uri)
@@ -192,9 +197,16 @@ def build_server(debounce: float) -> ReqtoolServer:
 
     @server.feature(lsp.WORKSPACE_DID_CHANGE_WATCHED_FILES)
     def watched(ls: ReqtoolServer, params: lsp.DidChangeWatchedFilesParams) -> None:
+        configs = {"reqtool.toml", "pyproject.toml"}
+        if any(c.uri.rsplit("/", 1)[-1] in configs for c in params.changes):
+            for project in ls.projects.reset():
+                ls.schedule(project, "", None, ls.debounce)
+            return
         for change in params.changes:
             found = ls.locate(change.uri)
             if found is not None:
+                if change.type != lsp.FileChangeType.Changed:
+                    found[0].rediscover()
                 ls.schedule(found[0], change.uri, None, ls.debounce)
 
     @server.feature(lsp.TEXT_DOCUMENT_HOVER)

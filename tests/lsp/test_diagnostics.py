@@ -183,3 +183,26 @@ def test_reqtool_version_does_not_import_the_language_server() -> None:
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           check=True)
     assert done.stdout.strip().splitlines()[-1] == "[]"
+
+
+def test_a_changed_config_and_a_new_file_on_disk_are_picked_up(project: Path,
+                                                               server: LspClient) -> None:
+    ariane = project / "requirements" / "ariane5.yaml"
+    ariane_uri = server.open(ariane)
+    diagnostics, _ = server.wait_diagnostics(ariane_uri, version=1)
+    assert "bandwidth-without-amplitude" in {d["code"] for d in diagnostics}
+    config = project / "reqtool.toml"
+    config.write_text(config.read_text(encoding="utf-8")
+                      + 'bandwidth-without-amplitude = "off"\n', encoding="utf-8")
+    server.notify("workspace/didChangeWatchedFiles",
+                  {"changes": [{"uri": uri(config), "type": 2}]})
+    diagnostics, _ = server.wait_diagnostics(ariane_uri)
+    assert "bandwidth-without-amplitude" not in {d["code"] for d in diagnostics}
+    assert diagnostics  # the other findings stay
+    new = project / "requirements" / "zz_new.yaml"
+    new.write_text("document: New\nrequirements:\n  - id: A5-TVC-1\n    kind: overshoot\n"
+                   "    max: 5 %\n", encoding="utf-8")
+    server.notify("workspace/didChangeWatchedFiles", {"changes": [{"uri": uri(new), "type": 1}]})
+    diagnostics, _ = server.wait_diagnostics(uri(new))  # published although not open
+    assert [d["range"]["start"]["line"] for d in diagnostics
+            if d["code"] == "duplicate-id"] == [2]

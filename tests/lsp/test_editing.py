@@ -233,3 +233,17 @@ def test_every_unit_offered_parses_as_its_kind() -> None:
         for unit in UNITS.get(kind.name, ()):
             assert parse_quantity(f"2 {unit}", (kind,)).kind is kind, unit
     assert set(UNITS) <= {k.name for k in KINDS}
+
+
+def test_positions_are_utf16_as_lsp_clients_count_them(project: Path,
+                                                       server: LspClient) -> None:
+    row = '  - {id: U-1, title: "𝛃 and ω", kind: overshoot, maxx: 5 %}'
+    text = f"document: Wide\nrequirements:\n{row}\n"
+    file_uri = server.open(project / "requirements" / "wide.yaml", text)
+    diagnostics, _ = server.wait_diagnostics(file_uri, version=1)
+    unknown = next(d for d in diagnostics if d["code"] == "unknown-field")
+    # 𝛃 is outside the BMP: two UTF-16 code units, one character
+    assert unknown["range"]["start"] == {"line": 2, "character": row.index("maxx") + 1}
+    offered = actions(server, file_uri, 2, diagnostics)
+    rename = next(a for a in offered if a["title"].startswith("Rename 'maxx'"))
+    assert apply_edits(text, rename["edit"]["changes"][file_uri]) == text.replace("maxx", "max")
