@@ -21,6 +21,7 @@ from reqtool.check.runner import discover, document_findings, finding_order
 from reqtool.load.diagnostics import Finding, SourceError
 from reqtool.load.documents import DeclaredId, Entry, LoadedDocument, build_document
 from reqtool.load.yaml_reader import MAX_FILE_BYTES, LoadedYaml, decode_text, parse_yaml
+from reqtool.lsp.incremental_yaml import has_anchors, reparse
 
 DOCUMENT, ANALYSIS, OTHER = "document", "analysis", "other"
 
@@ -39,6 +40,7 @@ class FileState:
     findings: list[Finding] = field(default_factory=list)
     error: SourceError | None = None
     item_lines: list[int] = field(default_factory=list)  # 1-based first line of each item
+    anchors: bool = False  # YAML anchors or aliases: no re-parse of one item alone
 
     @property
     def lines(self) -> list[str]:
@@ -124,7 +126,7 @@ class Project:
                     continue
             old = self.states.get(path)
             if old is None or old.text != text:
-                self.states[path] = self._build(path, text)
+                self.states[path] = self._build(path, text, old)
         if list(self.states) != [p for p in self.members if p in self.states]:
             self.states = {p: self.states[p] for p in self.members if p in self.states}
 
@@ -145,11 +147,17 @@ class Project:
         except (OSError, SourceError):
             return None
 
-    def _build(self, path: Path, text: str) -> FileState:
+    def _build(self, path: Path, text: str, old: FileState | None = None) -> FileState:
         state = FileState(path, self.display(path), text)
         is_analysis = path in self.analyses
         try:
-            loaded = parse_yaml(text, state.display)
+            loaded = None
+            if old is not None and old.yaml is not None and old.doc is not None \
+                    and not old.anchors:
+                loaded = reparse(old.yaml, old.text, text, old.item_lines)
+            if loaded is None:
+                loaded = parse_yaml(text, state.display)
+                state.anchors = has_anchors(text)
         except SourceError as exc:
             if path in self._inside or path in self.buffers:
                 state.role = ANALYSIS if is_analysis else DOCUMENT
