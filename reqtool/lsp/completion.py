@@ -38,7 +38,7 @@ UNITS: dict[str, tuple[str, ...]] = {
 
 _CLASSES = dict(zip(KIND_NAMES, REQUIREMENT_CLASSES, strict=True))
 _KEY_LINE = re.compile(r"^(?P<indent>\s*)(?P<dash>-\s+)?(?P<key>[A-Za-z_]\w*)\s*:")
-_ITEM = re.compile(r"^(?P<indent>\s*)-\s+\S")
+_ITEM = re.compile(r"^(?P<indent>\s*)-(?:\s|$)")
 
 
 @dataclass(frozen=True, slots=True)
@@ -193,8 +193,13 @@ def complete(lines: list[str], row: int, column: int, ids: list[str]) -> list[It
             return _fields(DutyPoint, set())
         if parent == "verified_by":
             return _fields(VerificationLink, set())
-        if model is None:
-            return [Item("kind", "field", "The requirement's kind, one of: "
-                         + ", ".join(KIND_NAMES))]
+        if model is None:  # no kind yet: the fields every kind has
+            present = _keys_in(lines, block) - {before.strip(" -")}
+            common = [n for n in REQUIREMENT_CLASSES[0].model_fields
+                      if all(n in c.model_fields for c in REQUIREMENT_CLASSES)]
+            kind = Item("kind", "field", "The requirement's kind, one of: "
+                        + ", ".join(KIND_NAMES))
+            return [kind, *[i for i in _fields(REQUIREMENT_CLASSES[0], present)
+                            if i.label in common]]
         return _fields(model, _keys_in(lines, block) - {before.strip(" -")})
     return []

@@ -47,6 +47,7 @@ class ReqtoolServer(LanguageServer):
         self.published: dict[str, list[Any]] = {}
         self.pending: dict[Path, asyncio.TimerHandle] = {}
         self.last_change: dict[Path, float] = {}
+        self.published_for: dict[Path, set[str]] = {}  # the uris published, per project
 
     # -- positions -------------------------------------------------------------------
     def to_client(self, lines: list[str], span: Span) -> lsp.Range:
@@ -112,12 +113,12 @@ class ReqtoolServer(LanguageServer):
                 self.published[file_uri] = diagnostics
                 self.text_document_publish_diagnostics(lsp.PublishDiagnosticsParams(
                     file_uri, diagnostics, version if file_uri == uri else None))
-        gone = [u for u in self.published
-                if (p := to_fs_path(u)) is not None and Path(p) in project.buffers
-                and Path(p) not in project.states]
-        for file_uri in gone:
-            self.published.pop(file_uri)
+        current = {from_fs_path(str(s.path)) for s in states}
+        before = self.published_for.get(project.config.root, set())
+        for file_uri in before - current:  # deleted, or no longer a document: clear it
+            self.published.pop(file_uri, None)
             self.text_document_publish_diagnostics(lsp.PublishDiagnosticsParams(file_uri, []))
+        self.published_for[project.config.root] = {u for u in current if u is not None}
 
     def diagnostics(self, state: FileState, findings: list[Finding]) -> list[lsp.Diagnostic]:
         lines = state.lines

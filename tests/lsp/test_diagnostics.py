@@ -206,3 +206,28 @@ def test_a_changed_config_and_a_new_file_on_disk_are_picked_up(project: Path,
     diagnostics, _ = server.wait_diagnostics(uri(new))  # published although not open
     assert [d["range"]["start"]["line"] for d in diagnostics
             if d["code"] == "duplicate-id"] == [2]
+
+
+def test_a_deleted_file_has_its_diagnostics_cleared(project: Path, server: LspClient) -> None:
+    doomed = project / "requirements" / "castor120.yaml"
+    ariane_uri = server.open(project / "requirements" / "ariane5.yaml")
+    server.wait_diagnostics(ariane_uri)
+    assert server.diagnostics.get(uri(doomed))  # published although not open
+    doomed.unlink()
+    server.notify("workspace/didChangeWatchedFiles",
+                  {"changes": [{"uri": uri(doomed), "type": 3}]})
+    diagnostics, _ = server.wait_diagnostics(uri(doomed))
+    assert diagnostics == []
+
+
+def test_bad_usage_is_one_line_and_the_server_ends_with_its_input(project: Path) -> None:
+    done = subprocess.run([REQTOOL, "lsp", "--debounce", "-5"], capture_output=True,
+                          text=True, check=False)
+    assert done.returncode == 2
+    assert done.stderr == "reqtool: --debounce must be between 0 and 10000 ms\n"
+    client = LspClient(project)
+    client.initialize()
+    assert client.process.stdin is not None
+    client.process.stdin.close()  # the editor went away without shutdown/exit
+    assert client.process.wait(timeout=30) is not None
+    assert b"Traceback" not in (client.process.stderr.read() if client.process.stderr else b"")

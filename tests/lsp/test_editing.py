@@ -226,6 +226,9 @@ def test_completion_of_kinds_fields_units_and_ids(project: Path, server: LspClie
     ids = complete(server, file_uri, 9, 10)
     assert {"A5-TVC-1", "A5-TVC-2", "N-1", "VLS-SYS-1"} <= set(ids) and "N-2" not in ids
     assert complete(server, file_uri, 14, 21) == list(UNITS["frequency"])
+    server.change(file_uri, 2, text + "  - ")
+    started = complete(server, file_uri, 15, 4)
+    assert started[:2] == ["kind", "id"] and "amplitude" not in started
 
 
 def test_every_unit_offered_parses_as_its_kind() -> None:
