@@ -197,9 +197,9 @@ def complete(lines: list[str], row: int, column: int, ids: list[str]) -> list[It
             present = _keys_in(lines, block) - {before.strip(" -")}
             common = [n for n in REQUIREMENT_CLASSES[0].model_fields
                       if all(n in c.model_fields for c in REQUIREMENT_CLASSES)]
-            kind = Item("kind", "field", "The requirement's kind, one of: "
-                        + ", ".join(KIND_NAMES))
-            return [kind, *[i for i in _fields(REQUIREMENT_CLASSES[0], present)
+            kind_field = Item("kind", "field", "The requirement's kind, one of: "
+                              + ", ".join(KIND_NAMES))
+            return [kind_field, *[i for i in _fields(REQUIREMENT_CLASSES[0], present)
                             if i.label in common]]
         return _fields(model, _keys_in(lines, block) - {before.strip(" -")})
     return []

@@ -70,6 +70,8 @@ class Project:
         self.states: dict[Path, FileState] = {}
         self._stamps: dict[Path, tuple[int, int]] = {}
         self.members: list[Path] = []
+        self.config_path: Path | None = None
+        self.config_error: SourceError | None = None  # the config could not be read
         self.rediscover()
 
     def rediscover(self) -> None:
@@ -235,9 +237,16 @@ class Projects:
                 and not Path(project.config.file).is_file():
             project = None  # its config file was deleted
         if project is None:
-            config = (load_config(config_file) if config_file is not None
-                      else load_config(None, root=key))
+            error = None
+            try:
+                config = (load_config(config_file) if config_file is not None
+                          else load_config(None, root=key))
+            except SourceError as exc:  # a broken config: reported on it, defaults meanwhile
+                error = exc
+                config = load_config(None, root=key.parent)
             project = Project(config)
+            project.config_error = error
+            project.config_path = config_file
             self.projects[key] = project
         return project
 

@@ -19,8 +19,7 @@ from pygls.lsp.server import LanguageServer
 from pygls.uris import from_fs_path, to_fs_path
 
 from reqtool import __version__
-from reqtool.check.config import load_config
-from reqtool.load.diagnostics import Finding, Severity, SourceError
+from reqtool.load.diagnostics import Finding, Severity
 from reqtool.lsp.actions import Action, code_actions
 from reqtool.lsp.completion import complete
 from reqtool.lsp.hover import hover, link_at
@@ -77,13 +76,7 @@ class ReqtoolServer(LanguageServer):
         if path is None:
             return None
         resolved = Path(path).resolve()
-        try:
-            return self.projects.for_file(resolved), resolved
-        except SourceError as exc:  # a broken reqtool.toml: say so, then use the defaults
-            self.window_show_message(lsp.ShowMessageParams(lsp.MessageType.Error, str(exc)))
-            self.projects.projects[resolved.parent] = Project(
-                load_config(None, root=resolved.parent))
-            return self.projects.projects[resolved.parent], resolved
+        return self.projects.for_file(resolved), resolved
 
     def schedule(self, project: Project, uri: str, version: int | None, delay: float) -> None:
         """Check the project after ``delay``; a change after a quiet spell (no change for
@@ -114,6 +107,21 @@ class ReqtoolServer(LanguageServer):
                 self.text_document_publish_diagnostics(lsp.PublishDiagnosticsParams(
                     file_uri, diagnostics, version if file_uri == uri else None))
         current = {from_fs_path(str(s.path)) for s in states}
+        error, config = project.config_error, project.config_path
+        if error is not None and config is not None:  # the config's own defect, at its line
+            config_uri = from_fs_path(str(config))
+            try:
+                lines = config.read_text(encoding="utf-8").split("\n")
+            except (OSError, UnicodeDecodeError):
+                lines = [""]
+            if config_uri is not None:
+                current.add(config_uri)
+                self.text_document_publish_diagnostics(lsp.PublishDiagnosticsParams(
+                    config_uri, [lsp.Diagnostic(
+                        self.to_client(lines, position_span(lines, error.position)),
+                        f"{error.message} (reqtool uses the default settings meanwhile)",
+                        severity=lsp.DiagnosticSeverity.Error, code="invalid-config",
+                        source="reqtool")]))
         before = self.published_for.get(project.config.root, set())
         for file_uri in before - current:  # deleted, or no longer a document: clear it
             self.published.pop(file_uri, None)

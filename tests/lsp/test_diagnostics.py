@@ -231,3 +231,28 @@ def test_bad_usage_is_one_line_and_the_server_ends_with_its_input(project: Path)
     client.process.stdin.close()  # the editor went away without shutdown/exit
     assert client.process.wait(timeout=30) is not None
     assert b"Traceback" not in (client.process.stderr.read() if client.process.stderr else b"")
+
+
+def test_a_broken_config_is_a_diagnostic_on_it_and_the_defaults_apply(
+        project: Path) -> None:
+    config = project / "reqtool.toml"
+    config.write_text('paths = ["requirements"]\nslew_rate_tolerance = "a lot"\n',
+                      encoding="utf-8")
+    client = LspClient(project)
+    try:
+        client.initialize()
+        ariane_uri = client.open(project / "requirements" / "ariane5.yaml")
+        diagnostics, _ = client.wait_diagnostics(uri(config))
+        assert [(d["code"], d["range"]["start"]["line"]) for d in diagnostics] == [
+            ("invalid-config", 1)]
+        assert "slew_rate_tolerance" in diagnostics[0]["message"]
+        # published before the config's own diagnostic, with the default settings
+        assert "bandwidth-without-amplitude" in {d["code"] for d in
+                                                 client.diagnostics[ariane_uri]}
+        config.write_text('paths = ["requirements"]\n', encoding="utf-8")
+        client.notify("workspace/didChangeWatchedFiles",
+                      {"changes": [{"uri": uri(config), "type": 2}]})
+        diagnostics, _ = client.wait_diagnostics(uri(config))
+        assert diagnostics == []
+    finally:
+        client.close()
