@@ -23,7 +23,7 @@ from reqtool.load.diagnostics import Finding, Severity
 from reqtool.lsp.actions import Action, code_actions
 from reqtool.lsp.completion import complete
 from reqtool.lsp.hover import hover, link_at
-from reqtool.lsp.project import DOCUMENT, FileState, Project, Projects
+from reqtool.lsp.project import ANALYSIS, DOCUMENT, OTHER, FileState, Project, Projects
 from reqtool.lsp.text_spans import Span, position_span
 
 _SEVERITY = {Severity.ERROR: lsp.DiagnosticSeverity.Error,
@@ -256,6 +256,10 @@ def build_server(debounce: float) -> ReqtoolServer:
         found = ls.locate(uri)
         if found is None:
             return lsp.CompletionList(False, [])
+        state = found[0].state(found[1])
+        if state is None or state.role == ANALYSIS or (state.role == OTHER
+                                                       and state.yaml is not None):
+            return lsp.CompletionList(False, [])  # an analysis file, or other YAML
         document = ls.workspace.get_text_document(uri)
         line, column = ls.from_client(uri, params.position)
         ids = [d.id for d in found[0].ids()]

@@ -250,3 +250,9 @@ def test_positions_are_utf16_as_lsp_clients_count_them(project: Path,
     offered = actions(server, file_uri, 2, diagnostics)
     rename = next(a for a in offered if a["title"].startswith("Rename 'maxx'"))
     assert apply_edits(text, rename["edit"]["changes"][file_uri]) == text.replace("maxx", "max")
+
+
+def test_no_requirement_completion_in_analysis_files(project: Path, server: LspClient) -> None:
+    file_uri = server.open(project / "analyses" / "vls1.yaml")
+    server.wait_diagnostics(file_uri)
+    assert complete(server, file_uri, 0, 0) == []
