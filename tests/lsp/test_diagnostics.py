@@ -256,3 +256,21 @@ def test_a_broken_config_is_a_diagnostic_on_it_and_the_defaults_apply(
         assert diagnostics == []
     finally:
         client.close()
+
+
+def test_incremental_changes_are_applied_as_an_editor_sends_them(project: Path,
+                                                                 server: LspClient) -> None:
+    path = project / "requirements" / "ariane5.yaml"
+    text = path.read_text(encoding="utf-8")
+    file_uri = server.open(path)
+    server.wait_diagnostics(file_uri, version=1)
+    row = next(i for i, line in enumerate(text.split("\n")) if "min: 10 Hz" in line)
+    column = text.split("\n")[row].index("10 Hz")
+    server.notify("textDocument/didChange", {
+        "textDocument": {"uri": file_uri, "version": 2},
+        "contentChanges": [{"range": {"start": {"line": row, "character": column},
+                                      "end": {"line": row, "character": column + 2}},
+                            "text": "12"}]})
+    diagnostics, _ = server.wait_diagnostics(file_uri, version=2)
+    assert any(d["message"].startswith("bandwidth 12 Hz has no amplitude")
+               for d in diagnostics)
