@@ -200,6 +200,19 @@ def test_unit_spellings_are_normalised_as_check_fix_does(project: Path,
     subprocess.run([REQTOOL, "check", "--fix", "requirements/ariane5.yaml"], cwd=project,
                    capture_output=True, check=False)
     assert path.read_text(encoding="utf-8") == fixed
+    # two at once: the fix-all action equals `check --fix` on the whole file
+    both = text.replace("max: 5 deg", "max: 5 degrees")
+    assert both != text
+    path.write_text(both, encoding="utf-8")
+    server.change(file_uri, 2, both)
+    diagnostics, _ = server.wait_diagnostics(file_uri, version=2)
+    offered = actions(server, file_uri, 0, diagnostics)
+    (fix_all,) = [a for a in offered if a["kind"] == "source.fixAll"]
+    assert fix_all["title"] == "Normalise all 2 unit spelling(s) of the file"
+    subprocess.run([REQTOOL, "check", "--fix", "requirements/ariane5.yaml"], cwd=project,
+                   capture_output=True, check=False)
+    assert apply_edits(both, fix_all["edit"]["changes"][file_uri]) == path.read_text(
+        encoding="utf-8")
 
 
 def complete(server: LspClient, file_uri: str, line: int, character: int) -> list[str]:
