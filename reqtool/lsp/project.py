@@ -106,6 +106,12 @@ class Project:
             self.members.append(path)
             self.members.sort(key=self._rank)
 
+    def in_folders(self, path: Path) -> bool:
+        """Whether ``path`` is under one of the config's ``paths`` or ``analyses``."""
+        root = self.config.root
+        return any(path.is_relative_to((root / folder).resolve())
+                   for folder in (*self.config.paths, *self.config.analyses))
+
     def _rank(self, path: Path) -> tuple[int, str]:
         """The order ``reqtool check`` reads files in: by config path, then by name."""
         for number, folder in enumerate(self.config.paths):
@@ -161,10 +167,10 @@ class Project:
                 loaded = parse_yaml(text, state.display)
                 state.anchors = has_anchors(text)
         except SourceError as exc:
-            if path in self._inside or path in self.buffers:
+            if path in self._inside or self.in_folders(path):
                 state.role = ANALYSIS if is_analysis else DOCUMENT
                 state.error = exc
-            return state
+            return state  # other YAML (a CI workflow with `on:`, ...) is not ours to judge
         state.yaml = loaded
         data = loaded.data
         if is_analysis or (isinstance(data, dict) and "analysis" in data

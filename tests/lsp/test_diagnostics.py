@@ -168,11 +168,17 @@ def test_yaml_that_is_no_requirement_document_gets_no_diagnostics(
     workflow.parent.mkdir(parents=True)
     workflow.write_text("on: [push]\njobs:\n  check:\n    runs-on: ubuntu-latest\n",
                         encoding="utf-8")
-    file_uri = server.open(workflow)
+    file_uri = server.open(workflow)  # `on:` is a boolean key: not even a valid document
+    server.wait_diagnostics(file_uri)
+    assert server.diagnostics[file_uri] == []
     server.notify("textDocument/hover", {})  # a malformed notification is ignored
+    other = project / "notes.yaml"
+    other_uri = server.open(other, "title: meeting notes\nitems: [a, b]\n")
+    server.wait_diagnostics(other_uri)
+    assert server.diagnostics[other_uri] == []
     ariane = server.open(project / "requirements" / "ariane5.yaml")
     server.wait_diagnostics(ariane)
-    assert server.diagnostics.get(file_uri, []) == []
+    assert server.diagnostics[ariane] and server.diagnostics[file_uri] == []
 
 
 def test_reqtool_version_does_not_import_the_language_server() -> None:
