@@ -33,12 +33,11 @@ def test_every_document_gets_the_findings_of_reqtool_check(project: Path,
     documents = sorted((project / "requirements").glob("*.yaml"))
     for path in documents:
         server.open(path)
+    # the file a check was for is published last: then every other file is up to date
+    server.wait_diagnostics(uri(documents[-1]), version=1)
     got: list[tuple[object, ...]] = []
     for path in documents:
-        diagnostics, _ = server.wait_diagnostics(uri(path))
-        while server.diagnostics.get(uri(path)) != diagnostics:  # a later publish won
-            diagnostics = server.diagnostics[uri(path)]
-        for d in diagnostics:
+        for d in server.diagnostics[uri(path)]:
             got.append((path.name, d["code"], d["severity"], d["range"]["start"]["line"],
                         d["range"]["start"]["character"], d["message"].split("\n")[0]))
     want = []
