@@ -23,6 +23,7 @@ nav:
       - Requirement format: reference/format.md
       - Rules: reference/rules.md
       - CI, code scanning and pre-commit: ci.md
+      - Editors: reference/editors.md
   - Design: design.md
 validation:
   omitted_files: warn
