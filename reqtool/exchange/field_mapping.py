@@ -35,11 +35,14 @@ _NUMBER = re.compile(r"^\s*[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?\s*$")
 
 ALIASES = {
     "reqif_foreignid": "id", "identifier": "id", "req_id": "id", "requirement_id": "id",
-    "requirement_identifier": "id", "reqid": "id",
+    "requirement_identifier": "id", "reqid": "id", "requirementid": "id", "uid": "id",
+    "absolute_number": "id", "object_identifier": "id", "object_number": "id",
     "reqif_name": "title", "reqif_chaptername": "title", "name": "title", "heading": "title",
+    "object_heading": "title",
     "short_text": "title", "requirement_title": "title",
     "reqif_text": "text", "object_text": "text", "statement": "text", "requirement": "text",
     "requirement_text": "text", "description": "text", "shall_statement": "text",
+    "richtext": "text", "rich_text": "text", "plaintext": "text", "plain_text": "text",
     "type": "kind", "parameter": "kind", "requirement_kind": "kind", "requirement_type": "kind",
     "minimum": "min", "maximum": "max", "lower_limit": "min", "upper_limit": "max",
     "justification": "rationale", "origin": "source", "reference": "source",
@@ -62,11 +65,20 @@ def split_unit(name: str) -> tuple[str, str | None]:
     return match["base"], match["unit"]
 
 
+RELATION_TARGETS = ("derived_from", "tags")
+
+
 @dataclass(slots=True)
 class FieldMap:
-    """Which reqtool field an attribute or column name fills, as the user configured it."""
+    """Which reqtool field an attribute or column name fills, as the user configured it,
+    and which field a relation type (``realizes``) fills (``--map-relation``)."""
 
     user: dict[str, str] = field(default_factory=dict)
+    relations: dict[str, str] = field(default_factory=dict)
+
+    def relation_field(self, name: str) -> str | None:
+        """The field the user mapped relation type ``name`` to, or None."""
+        return self.relations.get(name_key(name))
 
     def field_for(self, name: str) -> tuple[str | None, str | None]:
         """The field that ``name`` maps to (or None) and the unit its name states."""
@@ -92,10 +104,29 @@ def _check_target(target: str, origin: str) -> str:
     raise SourceError(origin, f"'{target}' is not a reqtool field; {hint}")
 
 
-def build_field_map(pairs: Iterable[str] = (), mapping_file: str | Path | None = None
-                    ) -> FieldMap:
-    """A ``FieldMap`` from ``NAME=FIELD`` pairs and/or a TOML file's ``[columns]`` table."""
+def _relation_target(name: str, target: str, origin: str) -> tuple[str, str]:
+    if not name.strip():
+        raise SourceError(origin, f"'{name}={target}' is not TYPE=FIELD, e.g. "
+                          "--map-relation 'realizes=derived_from'")
+    if target.strip() not in RELATION_TARGETS:
+        raise SourceError(origin, f"a relation maps to {' or '.join(RELATION_TARGETS)}, not "
+                          f"'{target.strip()}', e.g. --map-relation 'realizes=derived_from'")
+    return name_key(name), target.strip()
+
+
+def build_field_map(pairs: Iterable[str] = (), mapping_file: str | Path | None = None,
+                    relation_pairs: Iterable[str] = (),
+                    configured: dict[str, dict[str, str]] | None = None) -> FieldMap:
+    """A ``FieldMap`` from ``NAME=FIELD`` pairs, a TOML file's ``[columns]`` (and
+    ``[relations]``) table, and the project config's ``[import]`` tables (``configured``:
+    ``{"columns": {...}, "relations": {...}}``); the command line wins."""
     user: dict[str, str] = {}
+    relations: dict[str, str] = {}
+    for name, target in (configured or {}).get("columns", {}).items():
+        user[name.strip().lower()] = _check_target(target, "config [import.columns]")
+    for name, target in (configured or {}).get("relations", {}).items():
+        key, value = _relation_target(name, target, "config [import.relations]")
+        relations[key] = value
     if mapping_file is not None:
         shown = str(mapping_file)
         try:
@@ -105,18 +136,32 @@ def build_field_map(pairs: Iterable[str] = (), mapping_file: str | Path | None =
             raise SourceError(shown, f"cannot read mapping file: {exc.strerror or exc}") from None
         except tomllib.TOMLDecodeError as exc:
             raise SourceError(shown, f"invalid TOML: {exc}") from None
-        columns = table.get("columns")
+        columns = table.get("columns", {} if "relations" in table else None)
         if not isinstance(columns, dict) or not all(
                 isinstance(v, str) for v in columns.values()):
             raise SourceError(shown, "expected a [columns] table of \"Name\" = \"field\" pairs")
         for name, target in columns.items():
             user[name.strip().lower()] = _check_target(target, shown)
+        table_relations = table.get("relations", {})
+        if not isinstance(table_relations, dict) or not all(
+                isinstance(v, str) for v in table_relations.values()):
+            raise SourceError(shown, "expected a [relations] table of \"type\" = \"field\" pairs")
+        for name, target in table_relations.items():
+            key, value = _relation_target(name, target, shown)
+            relations[key] = value
     for pair in pairs:
         name, sep, target = pair.partition("=")
         if not sep or not name.strip():
             raise SourceError("--map", f"'{pair}' is not NAME=FIELD, e.g. --map 'Req ID=id'")
         user[name.strip().lower()] = _check_target(target.strip(), "--map")
-    return FieldMap(user)
+    for pair in relation_pairs:
+        name, sep, target = pair.partition("=")
+        if not sep:
+            raise SourceError("--map-relation", f"'{pair}' is not TYPE=FIELD, e.g. "
+                              "--map-relation 'realizes=derived_from'")
+        key, value = _relation_target(name, target, "--map-relation")
+        relations[key] = value
+    return FieldMap(user, relations)
 
 
 def _text(value: Any) -> str:

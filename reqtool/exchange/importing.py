@@ -12,7 +12,8 @@ from pathlib import Path, PurePosixPath
 from reqtool.atomic_write import write_atomic
 from reqtool.exchange.document_data import ordered_requirement
 from reqtool.exchange.field_mapping import FieldMap
-from reqtool.exchange.reqif_import import ImportedDocument, convert_reqif, parse_reqif
+from reqtool.exchange.imported import ImportedDocument
+from reqtool.exchange.reqif_import import convert_reqif, parse_reqif
 from reqtool.exchange.reqifz_archive import MAX_MEMBER_BYTES, read_archive
 from reqtool.exchange.xlsx_import import read_xlsx
 from reqtool.exchange.yaml_writer import render_yaml
@@ -58,15 +59,12 @@ def convert_file(source: Path, field_map: FieldMap, *, sheet: str | None = None,
     if kind == "xlsx":
         return [read_xlsx(source, name, field_map, sheet=sheet, title=title)], {}
     if kind == "reqif":
-        bundle = parse_reqif(_read(source, name), name)
-        return convert_reqif(bundle, name, field_map, source.stem), {}
+        return convert_reqif([parse_reqif(_read(source, name), name)], name, field_map,
+                             source.stem), {}
     contents = read_archive(source, name)
-    documents: list[ImportedDocument] = []
-    for member, raw in contents.documents.items():
-        shown = f"{name}!{member}"
-        documents.extend(convert_reqif(parse_reqif(raw, shown), shown, field_map,
-                                       PurePosixPath(member).stem))
-    return documents, contents.attachments
+    parts = [parse_reqif(raw, f"{name}!{member}") for member, raw in contents.documents.items()]
+    stem = PurePosixPath(next(iter(contents.documents))).stem
+    return convert_reqif(parts, name, field_map, stem), contents.attachments
 
 
 def plan_import(source: Path, output: Path, field_map: FieldMap, *, force: bool = False,

@@ -1,16 +1,19 @@
-"""ReqIF -> reqtool documents: SPECIFICATIONs become documents, SPEC-OBJECTs requirements.
+"""ReqIF -> reqtool documents: SPECIFICATIONs become documents, SPEC-OBJECTs requirements
+or headings (``reqif_objects``), the SPEC-HIERARCHY their order and heading levels.
 
 Parsing uses the ``reqif`` library, but only on text that ``xml_screening`` has passed (no
 DTD, so no entity can be expanded or fetched). Attribute names map to fields through
 ``field_mapping``; a value that has no field is kept as a tag ``'<name>: <value>'`` and
-reported in the notes, never dropped.
+reported in the notes, never dropped. The members of a multi-file ``.reqifz`` are converted
+together, so that a relation in one member may join objects of another.
 """
 
 from __future__ import annotations
 
 import importlib
 import re
-from dataclasses import dataclass, field
+from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import PurePosixPath
 from typing import Any
 
@@ -22,28 +25,44 @@ from reqif.parser import ReqIFParser  # type: ignore[import-untyped]
 from reqif.reqif_bundle import ReqIFBundle  # type: ignore[import-untyped]
 
 from reqtool.exchange import reqif_profile as profile
-from reqtool.exchange.field_mapping import FieldMap, convert_value, name_key
+from reqtool.exchange.field_mapping import FieldMap, name_key
+from reqtool.exchange.imported import ImportedDocument, SourceLocation
+from reqtool.exchange.reqif_objects import NoteBook, ObjectEntry, convert_object
 from reqtool.exchange.reqifz_archive import safe_member_path
 from reqtool.exchange.xml_screening import screen_xml
-from reqtool.load.diagnostics import SourceError
+from reqtool.load.diagnostics import Position, SourceError
 
 # lxml ships no type information; the few calls made here are checked by the tests.
 etree: Any = importlib.import_module("lxml.etree")
 
 _DERIVATION_WORDS = ("deriv", "parent", "refine", "trace", "decompos")
 _BLOCKS = {"p", "div", "li", "tr", "h1", "h2", "h3", "h4", "h5", "h6", "table", "ul", "ol"}
+_SPEC_OBJECT = re.compile(r"<(?:\w+:)?SPEC-OBJECT\s[^>]*?IDENTIFIER\s*=\s*[\"']([^\"']+)")
+
+__all__ = ["ImportedDocument", "ParsedReqif", "convert_reqif", "parse_reqif", "xhtml_text"]
 
 
 @dataclass(slots=True)
-class ImportedDocument:
-    """One document converted from another tool, before it is written as YAML."""
+class ParsedReqif:
+    """One parsed ReqIF document, its display name and where each SPEC-OBJECT starts."""
 
-    file_name: str
-    data: dict[str, Any]
-    notes: list[str] = field(default_factory=list)
+    name: str
+    bundle: ReqIFBundle
+    lines: dict[str, Position]
 
 
-def parse_reqif(raw: bytes, name: str) -> ReqIFBundle:
+def _object_lines(text: str) -> dict[str, Position]:
+    lines: dict[str, Position] = {}
+    line, last = 1, 0
+    for match in _SPEC_OBJECT.finditer(text):
+        line += text.count("\n", last, match.start())
+        last = match.start()
+        column = match.start() - (text.rfind("\n", 0, match.start()) + 1) + 1
+        lines.setdefault(match[1], Position(line, column))
+    return lines
+
+
+def parse_reqif(raw: bytes, name: str) -> ParsedReqif:
     """Screen and parse one ReqIF document; ``SourceError`` if it is unsafe or not ReqIF."""
     text = screen_xml(raw, name)
     try:
@@ -52,7 +71,7 @@ def parse_reqif(raw: bytes, name: str) -> ReqIFBundle:
         describe = getattr(exc, "get_description", None)
         detail = (describe() if callable(describe) else str(exc)) or type(exc).__name__
         raise SourceError(name, f"not a valid ReqIF document: {detail}") from None
-    return bundle
+    return ParsedReqif(name, bundle, _object_lines(text))
 
 
 def xhtml_text(markup: str) -> str:
@@ -81,19 +100,29 @@ def xhtml_text(markup: str) -> str:
 
     walk(root)
     lines = "".join(parts).split("\n")
-    return "\n".join(line.strip() for line in lines).strip()
+    text = "\n".join(line.strip() for line in lines).strip()
+    return re.sub(r"\n{3,}", "\n\n", text)
 
 
 class _Converter:
-    def __init__(self, bundle: ReqIFBundle, name: str, field_map: FieldMap) -> None:
-        self.bundle = bundle
-        self.name = name
+    def __init__(self, parts: Sequence[ParsedReqif], name: str, field_map: FieldMap) -> None:
+        self.parts = parts
         self.field_map = field_map
-        content = bundle.core_content.req_if_content if bundle.core_content else None
-        self.content = content
-        self.types = bundle.lookup.spec_types_lookup
-        self.data_types = bundle.lookup.data_types_lookup
-        self.objects = bundle.lookup.spec_objects_lookup
+        self.notes = NoteBook(name)
+        self.types: dict[str, Any] = {}
+        self.data_types: dict[str, Any] = {}
+        self.objects: dict[str, tuple[Any, ParsedReqif]] = {}
+        for part in parts:
+            lookup = part.bundle.lookup
+            self.types.update(lookup.spec_types_lookup)
+            self.data_types.update(lookup.data_types_lookup)
+            for ref, spec_object in lookup.spec_objects_lookup.items():
+                self.objects.setdefault(ref, (spec_object, part))
+        self.entries: dict[str, ObjectEntry] = {}
+        self.stated: set[str] = set()
+        self.used: set[str] = set()  # derived_from given as an attribute (reqtool's own)
+        self.empty = 0
+        self.nested = 0
 
     def definitions(self, type_ref: str | None) -> dict[str, Any]:
         spec_type = self.types.get(type_ref) if type_ref else None
@@ -119,139 +148,185 @@ class _Converter:
         return str(attribute.value)
 
     def attributes(self, values: list[Any] | None, type_ref: str | None
-                   ) -> list[tuple[str, Any, Any]]:
+                   ) -> list[tuple[str, str, bool]]:
         definitions = self.definitions(type_ref)
         out = []
         for attribute in values or []:
             definition = definitions.get(attribute.definition_ref)
             label = (definition.long_name if definition is not None and definition.long_name
                      else attribute.definition_ref)
-            out.append((str(label), self.value_text(attribute, definition), attribute))
+            out.append((str(label), self.value_text(attribute, definition),
+                        attribute.definition_ref.startswith("reqtool-attribute-")))
         return out
 
-    def requirement(self, spec_object: Any, notes: list[str]) -> dict[str, Any]:
-        item: dict[str, Any] = {}
+    def entry(self, ref: str) -> ObjectEntry | None:
+        """The converted object ``ref`` (None: not in the file, or empty prose)."""
+        if ref not in self.entries:
+            found = self.objects.get(ref)
+            if found is None:
+                self.notes.add(f"the hierarchy names SPEC-OBJECT {ref}, which the file does "
+                               "not hold")
+                return None
+            spec_object, _ = found
+            type_ref = spec_object.spec_object_type
+            spec_type = self.types.get(type_ref) if type_ref else None
+            self.entries[ref] = convert_object(
+                self.attributes(spec_object.attributes, type_ref), spec_object.identifier,
+                spec_object.long_name, spec_object.description,
+                getattr(spec_type, "long_name", None), self.field_map, self.notes)
+            item = self.entries[ref].item
+            if "derived_from" in item:
+                self.stated.add(ref)
+            if "id" in item:
+                self.unique_id(item)
+        entry = self.entries[ref]
+        if entry.heading is None and entry.item.get("kind") == "text" and not entry.item.get(
+                "text"):
+            return None
+        return entry
+
+    def unique_id(self, item: dict[str, Any]) -> None:
+        given, number = str(item["id"]), 2
+        while item["id"] in self.used:
+            item["id"] = f"{given}-{number}"
+            number += 1
+        if item["id"] != given:
+            self.notes.group("{count} ids repeat in the file; the repeats were renamed",
+                             f"'{given}' as '{item['id']}'")
+        self.used.add(str(item["id"]))
+
+    def location(self, ref: str) -> SourceLocation | None:
+        found = self.objects.get(ref)
+        if found is None:
+            return None
+        return SourceLocation(found[1].name, found[1].lines.get(ref))
+
+    def relations(self) -> None:
+        for part in self.parts:
+            content = part.bundle.core_content.req_if_content if part.bundle.core_content \
+                else None
+            for relation in (content.spec_relations if content else None) or []:
+                self.relation(relation)
+
+    def relation(self, relation: Any) -> None:
+        source, target = self.entries.get(relation.source), self.entries.get(relation.target)
+        spec_type = self.types.get(relation.relation_type_ref)
+        label = str(spec_type.long_name if isinstance(spec_type, ReqIFSpecRelationType)
+                    and spec_type.long_name else relation.relation_type_ref)
+        if source is None or target is None or source.heading is not None or \
+                target.heading is not None:
+            self.notes.add(f"relation '{label}' from {relation.source} to {relation.target} "
+                           "does not join two imported requirements; not imported")
+            return
+        mapped = (self.field_map.relation_field(label)
+                  or self.field_map.relation_field(relation.relation_type_ref))
+        derived = mapped == "derived_from" or mapped is None and (
+            relation.relation_type_ref == profile.DERIVED_FROM_TYPE
+            or any(word in name_key(label) for word in _DERIVATION_WORDS))
+        item, target_id = source.item, str(target.item["id"])
+        if derived:
+            if relation.source not in self.stated:
+                parents = item.setdefault("derived_from", [])
+                if target_id not in parents:
+                    parents.append(target_id)
+            return
+        tag = f"relation {label}: {target_id}"
+        tags = item.get("tags")
+        item["tags"] = [*tags, tag] if isinstance(tags, list) else [tag]
+        if mapped is None:
+            self.notes.keep(f"relation {label}", str(item["id"]))
+
+    def specification(self, part: ParsedReqif, spec: Any, placed: set[str]
+                      ) -> ImportedDocument:
+        data: dict[str, Any] = {}
         extra: list[tuple[str, str]] = []
-        for label, text, attribute in self.attributes(spec_object.attributes,
-                                                      spec_object.spec_object_type):
-            target, unit = self.field_map.field_for(label)
-            is_ours = attribute.definition_ref.startswith("reqtool-attribute-")
-            if target is None or target in item:
+        file_name = None
+        for label, text, _ in self.attributes(spec.values, spec.specification_type):
+            key = name_key(label)
+            if key == profile.FILE_ATTRIBUTE:
+                file_name = text
+            elif key in profile.DOCUMENT_ATTRIBUTES and key not in data:
+                data[key] = text
+            else:
                 extra.append((label, text))
+        data.setdefault("document", spec.long_name or spec.identifier)
+        if extra:
+            lines = "\n".join(f"{label}: {text}" for label, text in extra)
+            data["description"] = f"{data['description']}\n{lines}" if data.get(
+                "description") else lines
+            self.notes.add(f"specification '{data['document']}': attributes "
+                           f"{', '.join(label for label, _ in extra)} kept in 'description'")
+        doc = ImportedDocument(_file_name(file_name, data["document"]), data, source=part.name)
+        entries: list[Any] = []
+        for node in part.bundle.iterate_specification_hierarchy(spec):
+            ref = node.spec_object
+            if ref in placed:
                 continue
-            if text == "" and not is_ours:
+            entry = self.entry(ref)
+            if entry is None:
+                self.empty += ref in self.entries
                 continue
-            item[target] = convert_value(target, text, unit)
-        if "id" not in item:
-            item = {"id": spec_object.identifier, **item}
-            notes.append(f"{self.name}: SPEC-OBJECT {spec_object.identifier} has no id "
-                         "attribute (ReqIF.ForeignID); its ReqIF IDENTIFIER is the id")
-        if spec_object.long_name and spec_object.long_name != item["id"]:
-            if "title" not in item:
-                item["title"] = spec_object.long_name
-            else:
-                extra.append(("LONG-NAME", spec_object.long_name))
-        if spec_object.description:
-            extra.append(("DESC", spec_object.description))
-        self.keep(item, extra, notes)
-        return item
-
-    def keep(self, item: dict[str, Any], extra: list[tuple[str, str]], notes: list[str]) -> None:
-        for label, text in extra:
-            tag = f"{label}: {text}"
-            tags = item.get("tags")
-            item["tags"] = [*tags, tag] if isinstance(tags, list) else [tag]
-            notes.append(f"{self.name}: {item.get('id')}: attribute '{label}' has no reqtool "
-                         f"field; kept as the tag '{tag[:60]}'")
-
-    def relations(self, ids: dict[str, str], items: dict[str, dict[str, Any]],
-                  notes: list[str]) -> None:
-        relations = self.content.spec_relations if self.content else None
-        stated = {ref for ref, item in items.items() if "derived_from" in item}
-        for relation in relations or []:
-            source, target = items.get(relation.source), ids.get(relation.target,
-                                                                   relation.target)
-            if source is None:
+            placed.add(ref)
+            location = self.location(ref)
+            if entry.heading is not None:
+                entries.append({"heading": entry.heading, "level": node.level})
+                doc.locations.append(location)
                 continue
-            spec_type = self.types.get(relation.relation_type_ref)
-            label = (spec_type.long_name if isinstance(spec_type, ReqIFSpecRelationType)
-                     and spec_type.long_name else relation.relation_type_ref)
-            derived = relation.relation_type_ref == profile.DERIVED_FROM_TYPE or any(
-                word in name_key(str(label)) for word in _DERIVATION_WORDS)
-            if derived:
-                if relation.source not in stated:
-                    source.setdefault("derived_from", []).append(target)
-            else:
-                self.keep(source, [(f"relation {label}", target)], notes)
+            if node.children:  # a requirement with children opens a level of its own
+                self.nested += 1
+                entries.append({"heading": _heading_of(entry.item), "level": node.level})
+                doc.locations.append(location)
+            entries.append(entry.item)
+            doc.locations.append(location)
+        data["requirements"] = entries
+        return doc
 
     def documents(self, stem: str) -> list[ImportedDocument]:
-        specifications = (self.content.specifications if self.content else None) or []
-        header = self.bundle.req_if_header
         results: list[ImportedDocument] = []
-        items: dict[str, dict[str, Any]] = {}
-        ids: dict[str, str] = {}
         placed: set[str] = set()
-        notes: list[str] = []
-
-        def item_for(ref: str) -> dict[str, Any] | None:
-            if ref not in items:
-                spec_object = self.objects.get(ref)
-                if spec_object is None:
-                    notes.append(f"{self.name}: the hierarchy names SPEC-OBJECT {ref}, which "
-                                 "the file does not hold")
-                    return None
-                items[ref] = self.requirement(spec_object, notes)
-                ids[ref] = str(items[ref]["id"])
-            return items[ref]
-
-        for spec in specifications:
-            data: dict[str, Any] = {}
-            extra: list[tuple[str, str]] = []
-            file_name = None
-            for label, text, _ in self.attributes(spec.values, spec.specification_type):
-                key = name_key(label)
-                if key == profile.FILE_ATTRIBUTE:
-                    file_name = text
-                elif key in profile.DOCUMENT_ATTRIBUTES and key not in data:
-                    data[key] = text
-                else:
-                    extra.append((label, text))
-            data.setdefault("document", spec.long_name or spec.identifier)
-            if extra:
-                lines = "\n".join(f"{label}: {text}" for label, text in extra)
-                data["description"] = f"{data['description']}\n{lines}" if data.get(
-                    "description") else lines
-                notes.append(f"{self.name}: specification '{data['document']}': attributes "
-                             f"{', '.join(label for label, _ in extra)} kept in 'description'")
-            requirements = []
-            for node in self.bundle.iterate_specification_hierarchy(spec):
-                if node.spec_object in placed:
-                    continue
-                item = item_for(node.spec_object)
-                if item is not None:
-                    placed.add(node.spec_object)
-                    requirements.append(item)
-            data["requirements"] = requirements
-            results.append(ImportedDocument(_file_name(file_name, data["document"]), data))
+        for part in self.parts:
+            content = part.bundle.core_content.req_if_content if part.bundle.core_content \
+                else None
+            for spec in (content.specifications if content else None) or []:
+                results.append(self.specification(part, spec, placed))
         loose = [ref for ref in self.objects if ref not in placed]
         if loose:
             if not results:
+                header = self.parts[0].bundle.req_if_header
                 title = header.title if header is not None and header.title else stem
                 results.append(ImportedDocument(_file_name(None, stem),
-                                                {"document": title, "requirements": []}))
+                                                {"document": title, "requirements": []},
+                                                source=self.parts[0].name))
             else:
-                notes.append(f"{self.name}: {len(loose)} SPEC-OBJECTs are in no specification; "
-                             f"added to '{results[0].data['document']}'")
+                self.notes.add(f"{len(loose)} SPEC-OBJECTs are in no specification; added to "
+                               f"'{results[0].data['document']}'")
             for ref in loose:
-                item = item_for(ref)
-                if item is not None:
-                    results[0].data["requirements"].append(item)
-        self.relations(ids, items, notes)
+                entry = self.entry(ref)
+                if entry is None:
+                    self.empty += ref in self.entries
+                    continue
+                results[0].data["requirements"].append(
+                    {"heading": entry.heading, "level": 1} if entry.heading is not None
+                    else entry.item)
+                results[0].locations.append(self.location(ref))
+        self.relations()
         if not results:
-            raise SourceError(self.name, "the ReqIF file holds no specification and no "
+            raise SourceError(self.notes.name, "the ReqIF file holds no specification and no "
                               "requirement (SPEC-OBJECT)")
-        results[0].notes.extend(notes)
+        if self.empty:
+            self.notes.add(f"{self.empty} SPEC-OBJECTs have neither text nor a title (e.g. "
+                           "placeholders); not imported")
+        if self.nested:
+            self.notes.add(f"{self.nested} requirements have children in the hierarchy; each "
+                           "also opens a heading (its id), so that the nesting survives")
+        results[0].notes.extend(self.notes.finish())
         return results
+
+
+def _heading_of(item: dict[str, Any]) -> str:
+    words = str(item.get("title") or item.get("text") or "").split("\n")[0].split()
+    shown = " ".join(words[:12]) + (" ..." if len(words) > 12 else "")
+    return f"{item['id']} {shown}".strip()
 
 
 def _file_name(written: str | None, title: str) -> str:
@@ -264,7 +339,7 @@ def _file_name(written: str | None, title: str) -> str:
     return str(PurePosixPath(f"{slug}.yaml"))
 
 
-def convert_reqif(bundle: ReqIFBundle, name: str, field_map: FieldMap, stem: str
+def convert_reqif(parts: Sequence[ParsedReqif], name: str, field_map: FieldMap, stem: str
                   ) -> list[ImportedDocument]:
-    """The documents of a parsed ReqIF bundle."""
-    return _Converter(bundle, name, field_map).documents(stem)
+    """The documents of one ReqIF file, or of all members of a ``.reqifz`` together."""
+    return _Converter(parts, name, field_map).documents(stem)

@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from reqtool.exchange.field_mapping import FieldMap, convert_value
-from reqtool.exchange.reqif_import import ImportedDocument
+from reqtool.exchange.imported import ImportedDocument
 from reqtool.exchange.reqifz_archive import scan_archive
 from reqtool.load.diagnostics import SourceError
 

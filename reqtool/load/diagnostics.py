@@ -50,6 +50,9 @@ class Finding:
     position: Position | None = None
     notes: tuple[str, ...] = ()
     data: dict[str, Any] = field(default_factory=dict)
+    # A place that is not a line and column: a Word paragraph "¶42", an Excel cell
+    # "Sheet1!C12" (findings of a document checked where it is, reqtool check spec.docx).
+    where: str | None = None
 
     @property
     def line(self) -> int | None:
@@ -61,6 +64,8 @@ class Finding:
 
     @property
     def location(self) -> str:
+        if self.where is not None:
+            return f"{self.file}:{self.where}"
         if self.position is None:
             return self.file
         return f"{self.file}:{self.position.line}:{self.position.column}"

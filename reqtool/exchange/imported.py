@@ -1,0 +1,35 @@
+"""What an import produces before it is written: documents and where each entry came from.
+
+An entry of ``data["requirements"]`` (a requirement or a heading) has, at the same index of
+``locations``, the place in the source file it was read from: the XML line of a ReqIF
+SPEC-OBJECT, a Word paragraph (``¶42``) or table row, an Excel cell (``Sheet1!C12``). The
+check of a document in place (``reqtool check spec.docx``) reports its findings there.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from reqtool.load.diagnostics import Position
+
+
+@dataclass(frozen=True, slots=True)
+class SourceLocation:
+    """A place in a file of another tool: a line and column, or a named anchor."""
+
+    file: str
+    position: Position | None = None
+    where: str | None = None  # "¶42", "table 3 row 7", "Sheet1!C12"
+    text_offset: int = 0  # where the entry's text starts inside that place (Word: 0)
+
+
+@dataclass(slots=True)
+class ImportedDocument:
+    """One document converted from another tool, before it is written as YAML."""
+
+    file_name: str
+    data: dict[str, Any]
+    notes: list[str] = field(default_factory=list)
+    locations: list[SourceLocation | None] = field(default_factory=list)
+    source: str = ""  # the file (or archive member) it was read from
