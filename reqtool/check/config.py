@@ -9,6 +9,11 @@ slew_rate_tolerance = 0.05        # bandwidth/duty-cycle excess that is only a w
 [rules]                           # re-level or switch off any rule
 missing-parameter = "off"
 bandwidth-exceeds-slew-rate = "warning"
+
+[import.columns]                  # reqtool import / check of .xlsx, .docx, .reqif files
+"Req ID" = "id"
+[import.relations]                # ReqIF relation types that are derivations
+realizes = "derived_from"
 ```
 """
 
@@ -34,6 +39,14 @@ PAPER_PARAMETERS = (
 Level = Literal["off", "info", "warning", "error"]
 
 
+class _ImportTables(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    columns: dict[str, str] = Field(default_factory=dict)
+    relations: dict[str, str] = Field(default_factory=dict)
+    id_pattern: str | None = None
+
+
 class _ConfigFile(BaseModel):
     model_config = ConfigDict(extra="forbid", populate_by_name=True)
 
@@ -44,6 +57,8 @@ class _ConfigFile(BaseModel):
     rules: dict[str, Level] = Field(default_factory=dict)
     analyses: list[str] = Field(default_factory=lambda: ["analyses"])
     output: str = "out"
+    import_: _ImportTables = Field(default_factory=lambda: _ImportTables(),
+                                   alias="import")
 
 
 @dataclass(frozen=True, slots=True)
@@ -59,6 +74,9 @@ class CheckConfig:
     levels: dict[str, Severity | None] = field(default_factory=dict)
     analyses: tuple[str, ...] = ("analyses",)
     output: str = "out"
+    # [import] tables: {"columns": {...}, "relations": {...}}; "id_pattern" for Word files
+    import_tables: dict[str, dict[str, str]] = field(default_factory=dict)
+    id_pattern: str | None = None
 
     def severity(self, rule: str, default: Severity) -> Severity | None:
         """The severity of ``rule`` here, or None when it is switched off."""
@@ -120,7 +138,7 @@ def load_config(path: Path | None, root: Path | None = None) -> CheckConfig:
         message = f"{'.'.join(map(str, error['loc']))}: {error['msg']}"
         if error["type"] == "extra_forbidden":
             message = (f"unknown setting '{key}'; known: "
-                       f"{', '.join(_ConfigFile.model_fields)}")
+                       f"{', '.join(f.alias or n for n, f in _ConfigFile.model_fields.items())}")
         raise SourceError(shown, message, _key_position(text, key)) from None
     for rule in parsed.rules:
         if rule not in RULES:
@@ -137,4 +155,7 @@ def load_config(path: Path | None, root: Path | None = None) -> CheckConfig:
         exclude=tuple(parsed.exclude), required=tuple(parsed.required),
         slew_rate_tolerance=parsed.slew_rate_tolerance, levels=levels,
         analyses=tuple(parsed.analyses), output=parsed.output,
+        import_tables={"columns": dict(parsed.import_.columns),
+                       "relations": dict(parsed.import_.relations)},
+        id_pattern=parsed.import_.id_pattern,
     )

@@ -104,17 +104,23 @@ def resolve_config(paths: Sequence[str | Path] | None, config_file: str | Path |
 
 def check_paths(paths: Sequence[str | Path] | None = None, *,
                 config: CheckConfig | None = None,
-                config_file: str | Path | None = None) -> CheckResult:
-    """Check the documents under ``paths`` (default: the config's ``paths``).
+                config_file: str | Path | None = None,
+                documents: Sequence[LoadedDocument] = ()) -> CheckResult:
+    """Check the documents under ``paths`` (default: the config's ``paths``), and the
+    ``documents`` already loaded in memory (e.g. imported from a Word or ReqIF file).
 
     Unreadable files become ``errors`` (and exit status 2); everything else becomes
     ``findings``. Nothing is printed: render the result with a writer of ``reqtool.report``.
     """
     config = config or resolve_config(paths, config_file)
-    targets: Sequence[str | Path] = paths if paths else [config.root / p for p in config.paths]
+    targets: Sequence[str | Path] = paths if paths else (
+        [] if documents else [config.root / p for p in config.paths])
     files, errors = discover(targets, config)
     named = {Path(p).resolve() for p in targets if Path(p).is_file()}
     result = CheckResult(config, errors=errors)
+    for doc in documents:
+        result.files.append(doc.file)
+        result.loaded.append(doc)
     for path in files:
         shown = display_path(path)
         result.files.append(shown)

@@ -18,7 +18,9 @@ def register(subparsers: Any) -> None:
                     "could not be read or bad usage.")
     parser.add_argument("paths", nargs="*", metavar="PATH",
                         help="documents or folders (default: the config's `paths`, "
-                             "i.e. requirements/)")
+                             "i.e. requirements/); a Word (.docx), ReqIF (.reqif, .reqifz) "
+                             "or Excel (.xlsx) file is imported in memory and its findings "
+                             "are located in it (spec.docx:¶42, Sheet1!C12)")
     parser.add_argument("--format", choices=FORMATS, default="text",
                         help="output format (default: text)")
     parser.add_argument("-o", "--output", metavar="FILE",
@@ -64,7 +66,12 @@ def run(args: argparse.Namespace) -> int:
             if args.fix:
                 print(f"{fixes.display}: fixed {len(fixes.fixes)} unit spelling(s)",
                       file=sys.stderr)
-    result = check_paths(args.paths or None, config_file=args.config)
+    from reqtool.exchange.source_check import check_sources, is_foreign
+
+    if any(is_foreign(path) for path in args.paths):
+        result = check_sources(args.paths, config_file=args.config)
+    else:
+        result = check_paths(args.paths or None, config_file=args.config)
     for error in result.errors:
         print(str(error), file=sys.stderr)
     colour = args.output is None and use_colour(args.color, sys.stdout)

@@ -9,25 +9,33 @@ from typing import Any
 
 def register(subparsers: Any) -> None:
     parser = subparsers.add_parser(
-        "import", help="convert a ReqIF (.reqif, .reqifz) or Excel (.xlsx) file to YAML",
+        "import",
+        help="convert a ReqIF (.reqif, .reqifz), Excel (.xlsx) or Word (.docx) file to YAML",
         description="Convert a ReqIF or Excel requirement file into reqtool YAML documents and "
                     "check them. Attributes (columns) map to fields by name; a unit in the "
                     "name ('Max [deg]') makes bare numbers quantities; what maps to no field "
                     "is kept as a tag and reported. Exit 0: written (the check's findings are "
                     "shown; gate on them with `reqtool check`); 2: unreadable or unsafe input, "
                     "nothing written.")
-    parser.add_argument("source", metavar="FILE", help="a .reqif, .reqifz or .xlsx file")
+    parser.add_argument("source", metavar="FILE", help="a .reqif, .reqifz, .xlsx or .docx file")
     parser.add_argument("-o", "--output", metavar="PATH",
                         help="folder for the documents, or one .yaml file "
                              "(default: the project's requirements folder)")
     parser.add_argument("--map", action="append", default=[], metavar="NAME=FIELD",
                         help="map an attribute or column name to a field, e.g. 'Req ID=id' "
                              "(repeatable)")
+    parser.add_argument("--map-relation", action="append", default=[], metavar="TYPE=FIELD",
+                        help="ReqIF: map a relation type to a field, e.g. "
+                             "'realizes=derived_from' (repeatable; also [import.relations] "
+                             "in the config)")
     parser.add_argument("--mapping", metavar="FILE",
                         help='TOML file with a [columns] table of "Name" = "field" pairs')
     parser.add_argument("--sheet", metavar="NAME", help="xlsx: the worksheet (default: first)")
     parser.add_argument("--title", metavar="TEXT", help="xlsx: the document title "
                         "(default: the file name)")
+    parser.add_argument("--id-pattern", metavar="REGEX",
+                        help="docx: how a requirement paragraph starts, with a group for its "
+                             "id (default: an id such as 'TVC-1:'; also [import] id_pattern)")
     parser.add_argument("--force", action="store_true", help="overwrite existing files")
     parser.set_defaults(run=run)
 
@@ -40,14 +48,17 @@ def run(args: argparse.Namespace) -> int:
     from reqtool.exchange.importing import plan_import, write_plan
     from reqtool.report.findings import writer
 
-    field_map = build_field_map(args.map, args.mapping)
+    config = resolve_config([args.source], None)
+    field_map = build_field_map(args.map, args.mapping, args.map_relation,
+                                configured=config.import_tables)
     if args.output:
         output = Path(args.output)
     else:
-        config = resolve_config(None, None)
         output = config.root / (config.paths[0] if config.paths else "requirements")
     plan = plan_import(Path(args.source), output, field_map, force=args.force,
-                       sheet=args.sheet, title=args.title)
+                       sheet=args.sheet, title=args.title,
+                       id_pattern=args.id_pattern or config.id_pattern,
+                       schema=(config.root / "schema" / "requirement-document.schema.json"))
     write_plan(plan)
     for note in plan.notes:
         print(f"note: {note}", file=sys.stderr)

@@ -22,6 +22,7 @@ class SourceLocation:
     position: Position | None = None
     where: str | None = None  # "¶42", "table 3 row 7", "Sheet1!C12"
     text_offset: int = 0  # where the entry's text starts inside that place (Word: 0)
+    fields: dict[str, str] = field(default_factory=dict, hash=False)  # field -> "Sheet1!C12"
 
 
 @dataclass(slots=True)

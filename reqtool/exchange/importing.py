@@ -6,11 +6,13 @@ atomically). Bad input raises ``SourceError`` and writes nothing.
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
 
 from reqtool.atomic_write import write_atomic
 from reqtool.exchange.document_data import ordered_requirement
+from reqtool.exchange.docx_import import read_docx
 from reqtool.exchange.field_mapping import FieldMap
 from reqtool.exchange.imported import ImportedDocument
 from reqtool.exchange.reqif_import import convert_reqif, parse_reqif
@@ -20,7 +22,8 @@ from reqtool.exchange.yaml_writer import render_yaml
 from reqtool.load.diagnostics import SourceError
 from reqtool.load.yaml_reader import parse_yaml
 
-FORMATS = {".reqif": "reqif", ".xml": "reqif", ".reqifz": "reqifz", ".xlsx": "xlsx"}
+FORMATS = {".reqif": "reqif", ".xml": "reqif", ".reqifz": "reqifz", ".xlsx": "xlsx",
+           ".docx": "docx"}
 YAML_SUFFIXES = (".yaml", ".yml")
 
 
@@ -46,16 +49,18 @@ def _read(path: Path, name: str) -> bytes:
 
 
 def convert_file(source: Path, field_map: FieldMap, *, sheet: str | None = None,
-                 title: str | None = None
+                 title: str | None = None, id_pattern: str | None = None
                  ) -> tuple[list[ImportedDocument], dict[str, bytes]]:
     """The documents (and, for .reqifz, the attachments) of ``source``."""
     name = str(source)
     kind = FORMATS.get(source.suffix.lower())
     if kind is None:
-        raise SourceError(name, "unknown format; reqtool import reads .reqif, .reqifz and "
-                          ".xlsx files")
+        raise SourceError(name, "unknown format; reqtool import reads .reqif, .reqifz, "
+                          ".xlsx and .docx files")
     if not source.is_file():
         raise SourceError(name, "no such file")
+    if kind == "docx":
+        return [read_docx(source, name, field_map, id_pattern=id_pattern, title=title)], {}
     if kind == "xlsx":
         return [read_xlsx(source, name, field_map, sheet=sheet, title=title)], {}
     if kind == "reqif":
@@ -68,9 +73,13 @@ def convert_file(source: Path, field_map: FieldMap, *, sheet: str | None = None,
 
 
 def plan_import(source: Path, output: Path, field_map: FieldMap, *, force: bool = False,
-                sheet: str | None = None, title: str | None = None) -> ImportPlan:
-    """Convert ``source`` and decide where each file goes; nothing is written yet."""
-    documents, attachments = convert_file(source, field_map, sheet=sheet, title=title)
+                sheet: str | None = None, title: str | None = None,
+                id_pattern: str | None = None, schema: Path | None = None) -> ImportPlan:
+    """Convert ``source`` and decide where each file goes; nothing is written yet.
+
+    ``schema``: the JSON Schema the documents name in their editor modeline."""
+    documents, attachments = convert_file(source, field_map, sheet=sheet, title=title,
+                                          id_pattern=id_pattern)
     plan = ImportPlan()
     single = output.suffix.lower() in YAML_SUFFIXES
     if single and len(documents) > 1:
@@ -88,7 +97,11 @@ def plan_import(source: Path, output: Path, field_map: FieldMap, *, force: bool 
         data = dict(doc.data)
         data["requirements"] = [ordered_requirement(item) if isinstance(item, dict) else item
                                 for item in data.get("requirements", [])]
-        text = render_yaml(data, [f"Imported from {source.name} by reqtool import."])
+        head = [f"Imported from {source.name} by reqtool import."]
+        if schema is not None:
+            relative = os.path.relpath(schema, target.parent.resolve())
+            head.insert(0, f"yaml-language-server: $schema={Path(relative).as_posix()}")
+        text = render_yaml(data, head)
         parse_yaml(text, str(target))  # our own output must read back; a bug otherwise
         plan.outputs.append((target, text))
         plan.documents.append(target)

@@ -122,7 +122,6 @@ class _Converter:
         self.stated: set[str] = set()
         self.used: set[str] = set()  # derived_from given as an attribute (reqtool's own)
         self.empty = 0
-        self.nested = 0
 
     def definitions(self, type_ref: str | None) -> dict[str, Any]:
         spec_type = self.types.get(type_ref) if type_ref else None
@@ -220,9 +219,9 @@ class _Converter:
             return
         mapped = (self.field_map.relation_field(label)
                   or self.field_map.relation_field(relation.relation_type_ref))
-        derived = mapped == "derived_from" or mapped is None and (
+        derived = mapped == "derived_from" or (mapped is None and (
             relation.relation_type_ref == profile.DERIVED_FROM_TYPE
-            or any(word in name_key(label) for word in _DERIVATION_WORDS))
+            or any(word in name_key(label) for word in _DERIVATION_WORDS)))
         item, target_id = source.item, str(target.item["id"])
         if derived:
             if relation.source not in self.stated:
@@ -272,10 +271,6 @@ class _Converter:
                 entries.append({"heading": entry.heading, "level": node.level})
                 doc.locations.append(location)
                 continue
-            if node.children:  # a requirement with children opens a level of its own
-                self.nested += 1
-                entries.append({"heading": _heading_of(entry.item), "level": node.level})
-                doc.locations.append(location)
             entries.append(entry.item)
             doc.locations.append(location)
         data["requirements"] = entries
@@ -316,17 +311,8 @@ class _Converter:
         if self.empty:
             self.notes.add(f"{self.empty} SPEC-OBJECTs have neither text nor a title (e.g. "
                            "placeholders); not imported")
-        if self.nested:
-            self.notes.add(f"{self.nested} requirements have children in the hierarchy; each "
-                           "also opens a heading (its id), so that the nesting survives")
         results[0].notes.extend(self.notes.finish())
         return results
-
-
-def _heading_of(item: dict[str, Any]) -> str:
-    words = str(item.get("title") or item.get("text") or "").split("\n")[0].split()
-    shown = " ".join(words[:12]) + (" ..." if len(words) > 12 else "")
-    return f"{item['id']} {shown}".strip()
 
 
 def _file_name(written: str | None, title: str) -> str:

@@ -1,8 +1,12 @@
 """``reqtool import FILE.xlsx``: a requirement table in Excel, one requirement a row.
 
 The first non-empty row is the header; its names map to fields through ``field_mapping``
-(``--map 'Req ID=id'``). A column that maps to no field is kept, per row, as the tag
-``'<header>: <value>'`` and reported once. The workbook is a zip of XML parts: it is checked
+(``--map 'Req ID=id'``, DOORS's ``Object Heading``, ``Object Text``, ``Absolute Number``).
+A column that maps to no field is kept, per row, as the tag ``'<header>: <value>'`` and
+reported once; two columns on one field are an error. ``Value`` + ``Unit`` (+ an operator
+or bound column, ``>=``/``max``) combine into ``min``/``max``. Cells are read as displayed:
+a percent-formatted 0.1 is ``10 %``. A DOORS row with a heading and no text is a heading.
+The workbook is a zip of XML parts: it is checked
 like a ``.reqifz`` (size, inflation, member names, no DTD) before openpyxl opens it.
 """
 
@@ -12,25 +16,61 @@ import warnings
 from pathlib import Path
 from typing import Any
 
-from reqtool.exchange.field_mapping import FieldMap, convert_value
-from reqtool.exchange.imported import ImportedDocument
+from reqtool.exchange.document_data import number_text
+from reqtool.exchange.field_mapping import FieldMap, convert_value, name_key
+from reqtool.exchange.imported import ImportedDocument, SourceLocation
+from reqtool.exchange.reqif_objects import TEXT_KIND
 from reqtool.exchange.reqifz_archive import scan_archive
 from reqtool.load.diagnostics import SourceError
+from reqtool.load.model import KIND_NAMES
+
+_VALUE_NAMES = frozenset({"value", "nominal", "nominal_value", "limit_value"})
+_UNIT_NAMES = frozenset({"unit", "units", "uom"})
+_BOUND_NAMES = frozenset({"operator", "bound", "relation", "comparison", "limit", "limit_type",
+                          "condition", "min_max"})
+_LEVEL_NAMES = frozenset({"level", "object_level", "heading_level"})
+_LOWER = {">=", "≥", ">", "min", "minimum", "at_least", "not_less_than", "lower", "lower_limit"}
+_UPPER = {"<=", "≤", "<", "max", "maximum", "at_most", "not_more_than", "upper", "upper_limit"}
+# Which bound a bare value of each kind states (the paper's Section 2: capabilities are
+# minimums, limits on error and overshoot are maximums).
+_NATURAL_BOUND = {"vector_angle": "max", "slew_rate": "min", "bandwidth": "min",
+                  "operating_time": "min", "steady_state_error": "max", "overshoot": "max",
+                  "acceleration": "min", "joint_torque": "max", "geometry": "max"}
+_ROLES = {"value": _VALUE_NAMES, "unit": _UNIT_NAMES, "bound": _BOUND_NAMES,
+          "level": _LEVEL_NAMES}
 
 
-def _cell(value: Any) -> Any:
+def _role(label: str) -> str | None:
+    key = name_key(label)
+    return next((role for role, names in _ROLES.items() if key in names), None)
+
+
+def _cell(value: Any, number_format: str | None) -> Any:
+    """A cell as it is displayed: a percent-formatted 0.1 is '10 %'."""
     if isinstance(value, str):
         value = value.strip()
         return value or None
     if hasattr(value, "isoformat"):
         return value.isoformat()
+    if (isinstance(value, (int, float)) and not isinstance(value, bool) and number_format
+            and "%" in number_format.replace("\\%", "")):
+        return f"{number_text(round(float(value) * 100, 10))} %"
     return value
 
 
-def read_xlsx(path: Path, name: str, field_map: FieldMap, *, sheet: str | None = None,
-              title: str | None = None) -> ImportedDocument:
-    """One document from the rows of one worksheet."""
-    scan_archive(path, name, screen_xml_members=True)
+def _bound(kind: Any, operator: Any, unit: str | None) -> str | None:
+    if operator is not None:
+        key = name_key(str(operator)) or str(operator).strip()
+        if key in _LOWER or str(operator).strip() in _LOWER:
+            return "min"
+        if key in _UPPER or str(operator).strip() in _UPPER:
+            return "max"
+    if kind == "stability_margin":
+        return "gain_margin" if unit and unit.strip().lower() == "db" else "phase_margin"
+    return _NATURAL_BOUND.get(str(kind)) if operator is None else None
+
+
+def _rows(path: Path, name: str, sheet: str | None) -> tuple[str, list[tuple[Any, ...]]]:
     import openpyxl
 
     try:
@@ -44,10 +84,20 @@ def read_xlsx(path: Path, name: str, field_map: FieldMap, *, sheet: str | None =
             raise SourceError(name, f"no worksheet '{sheet}'; the workbook has: "
                               f"{', '.join(workbook.sheetnames)}")
         worksheet = workbook[sheet] if sheet is not None else workbook.worksheets[0]
-        rows = [tuple(_cell(v) for v in row) for row in worksheet.iter_rows(values_only=True)]
-        sheet_name = worksheet.title
+        rows = [tuple(_cell(c.value, getattr(c, "number_format", None)) for c in row)
+                for row in worksheet.iter_rows()]
+        return worksheet.title, rows
     finally:
         workbook.close()
+
+
+def read_xlsx(path: Path, name: str, field_map: FieldMap, *, sheet: str | None = None,
+              title: str | None = None) -> ImportedDocument:
+    """One document from the rows of one worksheet."""
+    scan_archive(path, name, screen_xml_members=True)
+    from openpyxl.utils import get_column_letter
+
+    sheet_name, rows = _rows(path, name, sheet)
     numbered = [(number, row) for number, row in enumerate(rows, start=1)
                 if any(v is not None for v in row)]
     if not numbered:
@@ -55,41 +105,99 @@ def read_xlsx(path: Path, name: str, field_map: FieldMap, *, sheet: str | None =
                           "(e.g. id, title, kind, max) and one requirement a row")
     header_row, header = numbered[0]
     columns: list[tuple[int, str, str | None, str | None]] = []
+    roles: dict[str, int] = {}
     for index, label in enumerate(header):
         if label is None:
             continue
         target, unit = field_map.field_for(str(label))
+        role = _role(str(label)) if target is None else None
+        if role is not None:
+            roles.setdefault(role, index)
+            continue
         columns.append((index, str(label), target, unit))
+    where_header = f"{sheet_name}!row {header_row}"
     if not any(target == "id" for _, _, target, _ in columns):
-        raise SourceError(name, f"{sheet_name}!row {header_row}: no column maps to 'id'; "
+        raise SourceError(name, f"{where_header}: no column maps to 'id'; "
                           "name one 'id' or map it, e.g. --map 'Req ID=id'")
     notes: list[str] = []
-    taken: set[str] = set()
-    for _, label, target, _ in columns:
-        if target is None or target in taken:
+    taken: dict[str, tuple[int, str]] = {}
+    for index, label, target, _ in columns:
+        if target is None:
             notes.append(f"{name}: column '{label}' has no reqtool field; each value is kept "
                          f"as the tag '{label}: ...'")
-        elif target is not None:
-            taken.add(target)
-    requirements = []
+        elif target in taken:
+            first_index, first = taken[target]
+            raise SourceError(name, f"{where_header}: columns '{first}' "
+                              f"({get_column_letter(first_index + 1)}) and '{label}' "
+                              f"({get_column_letter(index + 1)}) both map to '{target}'; "
+                              "remove one or map it elsewhere with --map 'NAME=field'")
+        else:
+            taken[target] = (index, str(label))
+    requirements: list[dict[str, Any]] = []
+    locations: list[SourceLocation | None] = []
+    id_column = taken["id"][0]
     for number, row in numbered[1:]:
+        def at(index: int, row_number: int = number) -> str:
+            return f"{sheet_name}!{get_column_letter(index + 1)}{row_number}"
+
+        def cell(index: int | None, values: tuple[Any, ...] = row) -> Any:
+            return values[index] if index is not None and index < len(values) else None
+
         item: dict[str, Any] = {}
+        cells: dict[str, str] = {}
         tags: list[str] = []
         for index, label, target, unit in columns:
-            value = row[index] if index < len(row) else None
+            value = cell(index)
             if value is None:
                 continue
-            if target is None or target in item:
+            converted = convert_value(target, value, unit) if target else None
+            if target is None or (target == "kind" and converted not in KIND_NAMES):
                 tags.append(f"{label}: {convert_value('title', value, None)}")
             else:
-                item[target] = convert_value(target, value, unit)
+                item[target] = converted
+                cells[target] = at(index)
+        heading = _heading_row(item, cell(roles.get("level")))
+        if heading is not None:
+            requirements.append(heading)
+            locations.append(SourceLocation(name, where=at(taken["title"][0])))
+            continue
+        value = cell(roles.get("value"))
+        if value is not None:
+            unit = cell(roles.get("unit"))
+            unit_text = str(unit).strip() if unit is not None else None
+            bound = _bound(item.get("kind"), cell(roles.get("bound")), unit_text)
+            text = f"{convert_value('title', value, None)} {unit_text or ''}".strip()
+            if bound is None or bound in item:
+                tags.append(f"{header[roles['value']]}: {text}")
+                notes.append(f"{name}: {at(roles['value'])}: the value {text} states no "
+                             "bound (min/max) reqtool can tell; kept as a tag")
+            else:
+                item[bound] = text
+                cells[bound] = at(roles["value"])
         if tags:
             existing = item.get("tags")
             item["tags"] = [*(existing if isinstance(existing, list) else []), *tags]
         if "id" not in item:
-            notes.append(f"{name}: {sheet_name}!row {number}: no id; the row is imported "
+            notes.append(f"{name}: {at(id_column)}: row {number} has no id; it is imported "
                          "without one and reported by the check")
+        if "kind" not in item and item.get("text"):
+            item["kind"] = TEXT_KIND
         requirements.append(item)
+        locations.append(SourceLocation(name, where=at(id_column), fields=cells))
     data = {"document": title or Path(name).stem, "source": f"{Path(name).name}, worksheet "
             f"'{sheet_name}'", "requirements": requirements}
-    return ImportedDocument(f"{Path(name).stem}.yaml", data, notes)
+    return ImportedDocument(f"{Path(name).stem}.yaml", data, notes, locations, name)
+
+
+def _heading_row(item: dict[str, Any], level: Any) -> dict[str, Any] | None:
+    """A DOORS row with an Object Heading and no Object Text is a heading."""
+    title = item.get("title")
+    if not isinstance(title, str) or item.get("text") or item.get("kind"):
+        return None
+    if any(key not in ("id", "title") for key in item):
+        return None
+    number = title.split(" ", 1)[0]
+    depth = number.count(".") + 1 if number.replace(".", "").isdigit() else 1
+    if isinstance(level, (int, float)) and not isinstance(level, bool) and level >= 1:
+        depth = int(level)
+    return {"heading": title, "level": depth}

@@ -83,21 +83,20 @@ def _workbook(path: Path, rows: list[list[Any]], sheet: str = "Spec") -> Path:
 
 ROWS: list[list[Any]] = [
     [None],
-    ["Req ID", "Title", "Type", "Maximum [deg]", "Minimum (deg/s)", "Bandwidth [Hz]",
+    ["Req ID", "Title", "Type", "Maximum [deg]", "Minimum (deg/s)", "Value", "Unit",
      "Amplitude", "Owner"],
-    ["X-1", "Vector angle", "vector angle", 5, None, None, None, "GNC"],
-    ["X-2", "Slew rate", "Slew rate", None, 15, None, None, None],
-    ["X-3", "Bandwidth", "bandwidth", None, None, None, "1 deg", "GNC"],
+    ["X-1", "Vector angle", "vector angle", 5, None, None, None, None, "GNC"],
+    ["X-2", "Slew rate", "Slew rate", None, 15, None, None, None, None],
+    ["X-3", "Bandwidth", "bandwidth", None, None, None, "Hz", "1 deg", "GNC"],
 ]
 
 
 def test_xlsx_rows_become_requirements_and_are_checked(tmp_path: Path, cli: Cli) -> None:
     rows = [row[:] for row in ROWS]
-    rows[4][5] = 10
+    rows[4][5] = 10  # Value 10, Unit Hz: a bandwidth's bare value is its minimum
     source = _workbook(tmp_path / "spec.xlsx", rows)
     status, out, err = cli("import", str(source), "-o", str(tmp_path / "out"),
-                           "--map", "Req ID=id", "--map", "Bandwidth [Hz]=min",
-                           "--title", "Booster")
+                           "--map", "Req ID=id", "--title", "Booster")
     assert status == 0, err
     path = tmp_path / "out" / "spec.yaml"
     data = read_yaml(path).data

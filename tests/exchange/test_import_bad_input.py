@@ -113,7 +113,8 @@ def test_reqifz_member_with_an_entity_is_refused(tmp_path: Path, cli: Cli) -> No
 @pytest.mark.parametrize(("name", "raw", "words"), [
     ("in.reqifz", b"PK\x03\x04 not really a zip", "not a .reqifz"),
     ("in.reqifz", None, "no .reqif document"),
-    ("in.docx", b"whatever", "unknown format"),
+    ("in.docx", b"whatever", "not a zip"),
+    ("in.odt", b"whatever", "unknown format"),
     ("in.xlsx", b"not a zip", "not a zip"),
 ])
 def test_unreadable_containers(name: str, raw: bytes | None, words: str, tmp_path: Path,

@@ -17,6 +17,7 @@ def finding_dict(finding: Finding) -> dict[str, Any]:
         "requirement": finding.requirement, "file": finding.file,
         "line": finding.line, "column": finding.column,
         "message": finding.message, "notes": list(finding.notes), "data": finding.data,
+        "where": finding.where, "location": finding.location,
     }
 
 

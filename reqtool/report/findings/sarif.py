@@ -22,11 +22,16 @@ def _uri(file: str) -> str:
     return quote(PurePath(file).as_posix(), safe="/")
 
 
-def _location(file: str, line: int | None, column: int | None) -> dict[str, Any]:
+def _location(file: str, line: int | None, column: int | None,
+              where: str | None = None) -> dict[str, Any]:
     physical: dict[str, Any] = {"artifactLocation": {"uri": _uri(file)}}
     if line is not None:
         physical["region"] = {"startLine": line, "startColumn": column or 1}
-    return {"physicalLocation": physical}
+    location: dict[str, Any] = {"physicalLocation": physical}
+    if where is not None:  # a Word paragraph or an Excel cell: no line in a binary file
+        location["logicalLocations"] = [{"name": where, "fullyQualifiedName":
+                                         f"{file}:{where}", "kind": "element"}]
+    return location
 
 
 def _result(finding: Finding) -> dict[str, Any]:
@@ -38,7 +43,7 @@ def _result(finding: Finding) -> dict[str, Any]:
         "ruleIndex": _RULE_INDEX[finding.rule],
         "level": _LEVEL[finding.severity],
         "message": {"text": text},
-        "locations": [_location(finding.file, finding.line, finding.column)],
+        "locations": [_location(finding.file, finding.line, finding.column, finding.where)],
     }
     properties: dict[str, Any] = dict(finding.data)
     if finding.requirement:
