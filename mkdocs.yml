@@ -22,6 +22,7 @@ nav:
   - Reference:
       - Requirement format: reference/format.md
       - Rules: reference/rules.md
+      - Prose requirements: reference/prose.md
   - Design: design.md
 validation:
   omitted_files: warn

@@ -122,7 +122,15 @@ def format_reference() -> str:
     out += [f"| {k.name} | {k.canonical} | `{k.example}` |" for k in KINDS]
     out += ["", "## Document", "", _doc(model.RequirementDocument), ""]
     out += _field_table(model.RequirementDocument)
-    out += ["", "Each entry of `requirements` is a requirement of one of the kinds below.", "",
+    out += ["", "Each entry of `requirements` is a requirement of one of the kinds below, or a "
+            "heading of the document's outline.", "",
+            "### Heading", "", _doc(model.Heading), ""]
+    out += _field_table(model.Heading)
+    out += ["", "A heading has no id and no kind. Example:", "", "```yaml",
+            "requirements:", "  - heading: 3 Actuation", "    level: 1",
+            "  - heading: 3.2 Actuator performance", "    level: 2",
+            "  - id: TVC-12", "    kind: text",
+            "    text: The actuator shall provide a slew rate of at least 15 °/s.", "```", "",
             "## Fields of every requirement", "",
             "Every kind has these fields besides its own:", ""]
     out += _field_table(model._Requirement)

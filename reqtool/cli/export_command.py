@@ -41,7 +41,7 @@ def run(args: argparse.Namespace) -> int:
         else:
             sys.stdout.write(text)
     if args.output:
-        count = sum(len(d.document.requirements) for d in documents)
+        count = sum(len(d.document.requirement_list()) for d in documents)
         print(f"reqtool: exported {count} requirements of {len(documents)} documents to "
               f"{args.output}", file=sys.stderr)
     return 0

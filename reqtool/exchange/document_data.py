@@ -24,7 +24,7 @@ from reqtool.load.quantities import Quantity
 # kind-specific values, then the prose and the links.
 LEADING_FIELDS = ("id", "title", "kind")
 TRAILING_FIELDS = ("text", "rationale", "source", "derived_from", "verified_by", "status",
-                   "tags")
+                   "tags", "inferred")
 HEADER_FIELDS = tuple(DocumentHeader.model_fields)
 
 
@@ -61,7 +61,7 @@ def _fields_of_type(target: type) -> frozenset[str]:
 
 QUANTITY_FIELDS = _fields_of_type(Quantity)
 NUMBER_FIELDS = _fields_of_type(float) - QUANTITY_FIELDS
-LIST_OF_TEXT_FIELDS = frozenset({"derived_from", "tags"})
+LIST_OF_TEXT_FIELDS = frozenset({"derived_from", "tags", "inferred"})
 LIST_OF_RECORD_FIELDS = frozenset({"verified_by", "points"})
 
 

@@ -119,7 +119,7 @@ def build_bundle(documents: Sequence[ExportedDocument], title: str = "reqtool ex
     stamp = _timestamp()
     object_ids: dict[str, str] = {}
     for exported in documents:
-        for requirement in exported.document.requirements:
+        for requirement in exported.document.requirement_list():
             object_ids.setdefault(requirement.id,
                                   profile.object_identifier("rq", requirement.id))
     spec_objects: list[ReqIFSpecObject] = []
@@ -127,8 +127,30 @@ def build_bundle(documents: Sequence[ExportedDocument], title: str = "reqtool ex
     specifications: list[ReqIFSpecification] = []
     for number, exported in enumerate(documents):
         data = document_data(exported.document)
-        children = []
+        children: list[ReqIFSpecHierarchy] = []
+        # open headings: (level, the children list of its hierarchy node)
+        outline: list[tuple[int, list[ReqIFSpecHierarchy]]] = [(0, children)]
         for index, item in enumerate(data["requirements"]):
+            if "heading" in item:
+                _check_xml_text(item["heading"], exported, ("requirements", index, "heading"),
+                                "heading")
+                level = int(item.get("level", 1))
+                while outline[-1][0] >= level:
+                    outline.pop()
+                identifier = profile.object_identifier("hd", f"{number}:{index}")
+                spec_objects.append(ReqIFSpecObject(
+                    identifier=identifier, long_name=item["heading"],
+                    attributes=[SpecObjectAttribute(
+                        attribute_type=_STRING, value=item["heading"],
+                        definition_ref=profile.HEADING_ATTRIBUTE)],
+                    spec_object_type=profile.HEADING_TYPE, last_change=stamp))
+                node = ReqIFSpecHierarchy(
+                    identifier=profile.object_identifier("sh", f"{number}:{index}"),
+                    spec_object=identifier, level=len(outline), children=[],
+                    last_change=stamp, is_self_closed=False)
+                outline[-1][1].append(node)
+                outline.append((level, node.children))
+                continue
             attributes = []
             for field, value in item.items():
                 text = _field_text(field, value)
@@ -141,9 +163,9 @@ def build_bundle(documents: Sequence[ExportedDocument], title: str = "reqtool ex
             spec_objects.append(ReqIFSpecObject(
                 identifier=identifier, attributes=attributes, long_name=item["id"],
                 spec_object_type=profile.REQUIREMENT_TYPE, last_change=stamp))
-            children.append(ReqIFSpecHierarchy(
+            outline[-1][1].append(ReqIFSpecHierarchy(
                 identifier=profile.object_identifier("sh", f"{number}:{item['id']}"),
-                spec_object=identifier, level=1, last_change=stamp))
+                spec_object=identifier, level=len(outline), last_change=stamp))
             for parent in item.get("derived_from", []):
                 if parent in object_ids:
                     relations.append(ReqIFSpecRelation(
@@ -170,6 +192,12 @@ def build_bundle(documents: Sequence[ExportedDocument], title: str = "reqtool ex
             last_change=stamp,
             attribute_definitions=_definitions(profile.ALL_REQUIREMENT_FIELDS,
                                                profile.requirement_attribute_id, stamp)),
+        ReqIFSpecObjectType(
+            identifier=profile.HEADING_TYPE, long_name="reqtool heading", last_change=stamp,
+            attribute_definitions=[SpecAttributeDefinition(
+                attribute_type=_STRING, identifier=profile.HEADING_ATTRIBUTE,
+                datatype_definition=profile.STRING_TYPE, long_name=profile.HEADING_NAME,
+                last_change=stamp)]),
         ReqIFSpecificationType(
             identifier=profile.DOCUMENT_TYPE, long_name="reqtool document",
             last_change=stamp,

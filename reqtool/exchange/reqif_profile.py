@@ -18,6 +18,11 @@ STRING_TYPE = "reqtool-string"
 REQUIREMENT_TYPE = "reqtool-requirement-type"
 DOCUMENT_TYPE = "reqtool-document-type"
 DERIVED_FROM_TYPE = "reqtool-derived-from-type"
+HEADING_TYPE = "reqtool-heading-type"
+# A heading is a SPEC-OBJECT of its own type whose text is the ReqIF Implementation Guide's
+# standard chapter name; its level is its depth in the SPEC-HIERARCHY.
+HEADING_ATTRIBUTE = "reqtool-heading-attribute-chapter-name"
+HEADING_NAME = "ReqIF.ChapterName"
 FILE_ATTRIBUTE = "file"
 
 STANDARD_NAMES = {"id": "ReqIF.ForeignID", "title": "ReqIF.Name", "text": "ReqIF.Text"}

@@ -21,11 +21,13 @@ from reqtool.load.model import (
     REQUIREMENT_CLASSES,
     AnyRequirement,
     DocumentHeader,
+    Heading,
     Requirement,
 )
 from reqtool.load.yaml_reader import LoadedYaml, PathKey, read_yaml
 
 _REQUIREMENT_ADAPTER: TypeAdapter[AnyRequirement] = TypeAdapter(Requirement)
+_HEADING_FIELDS = tuple(Heading.model_fields)
 _FIELDS_BY_KIND = {
     kind: tuple(cls.model_fields) for kind, cls in zip(KIND_NAMES, REQUIREMENT_CLASSES, strict=True)
 }
@@ -41,16 +43,50 @@ _RULE_BY_ERROR = {
 
 
 @dataclass(slots=True)
+class HeadingEntry:
+    """A heading of the document's outline, where it is written, and its parent heading."""
+
+    heading: Heading
+    index: int
+    position: Position
+    parent: HeadingEntry | None = None
+
+    @property
+    def title(self) -> str:
+        return self.heading.heading
+
+    @property
+    def level(self) -> int:
+        return self.heading.level
+
+    def path(self) -> list[HeadingEntry]:
+        """The headings from the top level down to this one."""
+        chain: list[HeadingEntry] = []
+        node: HeadingEntry | None = self
+        while node is not None:
+            chain.append(node)
+            node = node.parent
+        return chain[::-1]
+
+
+@dataclass(slots=True)
 class Entry:
-    """One valid requirement and where it is written."""
+    """One valid requirement, where it is written, and the heading it belongs to."""
 
     requirement: AnyRequirement
     index: int
     position: Position
     source: LoadedYaml
+    section: HeadingEntry | None = None
 
     def field_position(self, *path: str | int) -> Position:
         return self.source.position(("requirements", self.index, *path)) or self.position
+
+    def text_position(self, offset: int, field: str = "text") -> Position:
+        """Line and column of character ``offset`` of the requirement's ``text`` (or of
+        another string ``field``), at the word itself even in block or quoted scalars."""
+        return (self.source.text_position(("requirements", self.index, field), offset)
+                or self.position)
 
 
 @dataclass(slots=True)
@@ -74,6 +110,7 @@ class LoadedDocument:
     title: str | None
     source: str | None
     entries: list[Entry] = field(default_factory=list)
+    headings: list[HeadingEntry] = field(default_factory=list)  # in document order
     ids: list[DeclaredId] = field(default_factory=list)
     findings: list[Finding] = field(default_factory=list)
     items: int = 0  # requirements written, valid or not
@@ -127,23 +164,56 @@ def build_document(loaded: LoadedYaml) -> LoadedDocument:
             "'requirements' must be a list of requirements ('- id: ...' items)",
             position=loaded.position(("requirements",))))
         return doc
-    doc.items = len(items)
+    section: HeadingEntry | None = None
     for index, raw in enumerate(items):
-        _load_requirement(doc, loaded, index, raw)
+        if _is_heading(raw):
+            heading = _load_heading(doc, loaded, index, raw, section)
+            section = heading or section
+            continue
+        doc.items += 1
+        _load_requirement(doc, loaded, index, raw, section)
     return doc
+
+
+def _is_heading(raw: Any) -> bool:
+    return isinstance(raw, dict) and "heading" in raw and "kind" not in raw
+
+
+def _load_heading(doc: LoadedDocument, loaded: LoadedYaml, index: int, raw: dict[str, Any],
+                  section: HeadingEntry | None) -> HeadingEntry | None:
+    base: PathKey = ("requirements", index)
+    position = loaded.position(base) or Position(1, 1)
+    try:
+        heading = Heading.model_validate(raw)
+    except ValidationError as exc:
+        for error in exc.errors():
+            finding = _finding(error, base, loaded, None, _HEADING_FIELDS)
+            if error["type"] == "extra_forbidden" and error["loc"] == ("id",):
+                finding.message = ("a heading has no id; to make this a requirement, "
+                                   "write 'id:', 'kind:' and 'text:' instead of 'heading:'")
+            doc.findings.append(finding)
+        return None
+    parent = section
+    while parent is not None and parent.level >= heading.level:
+        parent = parent.parent
+    entry = HeadingEntry(heading, index, position, parent)
+    doc.headings.append(entry)
+    return entry
 
 
 def _text(value: Any) -> str | None:
     return value if isinstance(value, str) else None
 
 
-def _load_requirement(doc: LoadedDocument, loaded: LoadedYaml, index: int, raw: Any) -> None:
+def _load_requirement(doc: LoadedDocument, loaded: LoadedYaml, index: int, raw: Any,
+                      section: HeadingEntry | None = None) -> None:
     base: PathKey = ("requirements", index)
     position = loaded.position(base) or Position(1, 1)
     if not isinstance(raw, dict):
         doc.findings.append(Finding(
             "invalid-value", Severity.ERROR, doc.file,
-            "each requirement is a mapping starting with '- id: ...'", position=position))
+            "each requirement is a mapping starting with '- id: ...' (or a heading, "
+            "'- heading: ...')", position=position))
         return
     req_id = raw.get("id") if isinstance(raw.get("id"), str) else None
     if req_id is not None:
@@ -164,13 +234,28 @@ def _load_requirement(doc: LoadedDocument, loaded: LoadedYaml, index: int, raw: 
     except ValidationError as exc:
         kind = raw.get("kind")
         fields = _FIELDS_BY_KIND.get(kind, ()) if isinstance(kind, str) else ()
+        findings = []
         for error in exc.errors():
             loc = error["loc"]
             if loc and isinstance(kind, str) and loc[0] == kind:
                 loc = loc[1:]
-            doc.findings.append(_finding(error, base, loaded, req_id, fields, loc))
+            findings.append((error, _finding(error, base, loaded, req_id, fields, loc), loc))
+        doc.findings.extend(_one_finding_per_mistake(findings, fields))
         return
-    doc.entries.append(Entry(requirement, index, position, loaded))
+    doc.entries.append(Entry(requirement, index, position, loaded, section))
+
+
+def _one_finding_per_mistake(findings: list[tuple[Any, Finding, tuple[Any, ...]]],
+                             fields: tuple[str, ...]) -> list[Finding]:
+    """A misspelt field (``maximum:``) is one ``unknown-field`` with its suggestion, not
+    also ``missing-field`` for the field it was meant to be."""
+    meant = set()
+    for error, _, loc in findings:
+        if error["type"] == "extra_forbidden" and loc:
+            close = difflib.get_close_matches(str(loc[-1]), fields, n=1)
+            meant.update(close)
+    return [finding for error, finding, loc in findings
+            if not (error["type"] == "missing" and loc and str(loc[-1]) in meant)]
 
 
 def _finding(error: Any, base: PathKey, loaded: LoadedYaml, req_id: str | None,

@@ -14,10 +14,12 @@ from typing import Annotated, Any, Literal, Union
 from pydantic import (
     BaseModel,
     ConfigDict,
+    Discriminator,
     Field,
     GetCoreSchemaHandler,
     GetJsonSchemaHandler,
     StrictStr,
+    Tag,
     model_validator,
 )
 from pydantic_core import PydanticCustomError, core_schema
@@ -123,6 +125,21 @@ class _Requirement(_Strict):
     verified_by: list[VerificationLink] = Field(default_factory=list)
     status: StrictStr | None = None
     tags: list[StrictStr] = Field(default_factory=list)
+    inferred: list[StrictStr] = Field(
+        default_factory=list,
+        description="Fields read from the text rather than typed (written by `reqtool import`); "
+                    "reqtool checks that the text still states them")
+
+    @model_validator(mode="after")
+    def _inferred_are_fields(self) -> _Requirement:
+        own = type(self).model_fields
+        for name in self.inferred:
+            if name not in own or name in _Requirement.model_fields:
+                known = ", ".join(n for n in own if n not in _Requirement.model_fields)
+                raise PydanticCustomError(
+                    "invalid_value", "inferred: '{name}' is not a value field of this kind; "
+                    "use one of: {known}", {"name": name, "known": known})
+        return self
 
 
 class _Bounded(_Requirement):
@@ -268,17 +285,51 @@ class Controllability(_Requirement):
         None, description="Multiple of the design wind profile to withstand")
 
 
+class TextRequirement(_Requirement):
+    """A requirement in prose: its ``text`` is read for the paper's parameters (inferred
+    values are checked like typed ones) and checked by the language rules."""
+
+    kind: Literal["text"]
+    text: StrictStr = Field(description="The shall-statement, in prose")
+
+
+class Heading(_Strict):
+    """A heading of the document's outline. The entries after it, up to the next heading
+    of the same or a higher level, belong to it."""
+
+    heading: StrictStr = Field(min_length=1,
+                               description="As written, e.g. '3.2 Actuator performance'")
+    level: Annotated[int, Field(ge=1, le=9)] = Field(
+        1, description="1 for a top-level section, 2 for a subsection, ...")
+
+
 Requirement = Annotated[
     Union[  # noqa: UP007 - a discriminated union reads best spelled out
         VectorAngle, SlewRate, Bandwidth, DutyCycle, OperatingTime, SteadyStateError,
         Overshoot, Acceleration, StabilityMargin, JointTorque, Geometry, Controllability,
+        TextRequirement,
     ],
     Field(discriminator="kind"),
 ]
 
+
+def _item_tag(value: Any) -> str:
+    if isinstance(value, dict):
+        return "heading" if "heading" in value and "kind" not in value else "requirement"
+    return "heading" if isinstance(value, Heading) else "requirement"
+
+
+DocumentItem = Annotated[
+    Union[  # noqa: UP007
+        Annotated[Heading, Tag("heading")],
+        Annotated[Requirement, Tag("requirement")],
+    ],
+    Discriminator(_item_tag),
+]
+
 REQUIREMENT_CLASSES: tuple[type[_Requirement], ...] = (
     VectorAngle, SlewRate, Bandwidth, DutyCycle, OperatingTime, SteadyStateError, Overshoot,
-    Acceleration, StabilityMargin, JointTorque, Geometry, Controllability,
+    Acceleration, StabilityMargin, JointTorque, Geometry, Controllability, TextRequirement,
 )
 KIND_NAMES: tuple[str, ...] = tuple(
     cls.model_fields["kind"].annotation.__args__[0]  # type: ignore[union-attr]
@@ -286,7 +337,9 @@ KIND_NAMES: tuple[str, ...] = tuple(
 )
 AnyRequirement = (VectorAngle | SlewRate | Bandwidth | DutyCycle | OperatingTime
                   | SteadyStateError | Overshoot | Acceleration | StabilityMargin | JointTorque
-                  | Geometry | Controllability)
+                  | Geometry | Controllability | TextRequirement)
+TYPED_CLASSES: tuple[type[_Requirement], ...] = REQUIREMENT_CLASSES[:-1]
+"""The kinds whose values are fields (every kind but ``text``)."""
 
 
 class DocumentHeader(_Strict):
@@ -306,4 +359,10 @@ class RequirementDocument(DocumentHeader):
         json_schema_extra={"$schema": "https://json-schema.org/draft/2020-12/schema"},
     )
 
-    requirements: list[Requirement]
+    requirements: list[DocumentItem] = Field(
+        description="Requirements in document order, with optional headings "
+                    "({heading: '3.2 Actuator performance', level: 2}) between them")
+
+    def requirement_list(self) -> list[AnyRequirement]:
+        """The requirements without the headings."""
+        return [r for r in self.requirements if not isinstance(r, Heading)]

@@ -12,4 +12,14 @@ def document_schema() -> dict[str, Any]:
     schema = RequirementDocument.model_json_schema(mode="validation")
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     schema["$id"] = "https://reqtool.invalid/schema/requirement-document.json"
+    requirements = schema["properties"]["requirements"]
+    heading, requirement = requirements["items"]["oneOf"]
+    # An entry is a heading exactly when the loader takes it for one (a 'heading' key and
+    # no 'kind'); otherwise it is a requirement, and a validator reports the reason from
+    # the branch of its kind rather than "matches neither a heading nor a requirement".
+    requirements["items"] = {
+        "if": {"type": "object", "required": ["heading"], "not": {"required": ["kind"]}},
+        "then": heading,
+        "else": requirement,
+    }
     return schema

@@ -13,6 +13,7 @@ own, so that:
 
 from __future__ import annotations
 
+import bisect
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -21,6 +22,7 @@ from typing import Any
 import yaml
 
 from reqtool.load.diagnostics import Position, SourceError
+from reqtool.load.text_positions import ScalarSpan, value_positions
 
 PathKey = tuple[str | int, ...]
 
@@ -50,6 +52,9 @@ class LoadedYaml:
     file: str
     data: Any
     positions: dict[PathKey, Position] = field(default_factory=dict)
+    text: str = ""  # the source text, for positions inside string values
+    scalars: dict[PathKey, ScalarSpan] = field(default_factory=dict)
+    _line_starts: list[int] | None = None
 
     def position(self, path: PathKey) -> Position | None:
         """The position recorded for ``path``, or for its closest recorded ancestor."""
@@ -59,6 +64,41 @@ class LoadedYaml:
                 return found
             path = path[:-1]
         return self.positions.get(())
+
+    def text_position(self, path: PathKey, offset: int) -> Position | None:
+        """The line and column of character ``offset`` of the string value at ``path``
+        (the start of the value when the offset cannot be mapped, e.g. in a value that
+        another tool built in memory)."""
+        span = self.scalars.get(path)
+        value = self._value(path)
+        if span is None or not isinstance(value, str):
+            return self.position(path)
+        where = value_positions(self.text, span, value)
+        if where is None or not where:
+            return self.index_position(span.start)
+        return self.index_position(where[min(max(offset, 0), len(where) - 1)])
+
+    def index_position(self, index: int) -> Position:
+        """The 1-based line and column of a character index of the source text."""
+        if self._line_starts is None:
+            starts = [0]
+            find = self.text.find
+            at = find("\n")
+            while at >= 0:
+                starts.append(at + 1)
+                at = find("\n", at + 1)
+            self._line_starts = starts
+        line = bisect.bisect_right(self._line_starts, index) - 1
+        return Position(line + 1, index - self._line_starts[line] + 1)
+
+    def _value(self, path: PathKey) -> Any:
+        value = self.data
+        for part in path:
+            try:
+                value = value[part]
+            except (KeyError, IndexError, TypeError):
+                return None
+        return value
 
 
 def _pos(mark: Any) -> Position:
@@ -113,7 +153,7 @@ def decode_text(raw: bytes, name: str) -> str:
 
 def parse_yaml(text: str, name: str, *, max_depth: int = MAX_DEPTH) -> LoadedYaml:
     """Compose YAML ``text`` into plain data and positions, refusing anything unsafe."""
-    result = LoadedYaml(name, None)
+    result = LoadedYaml(name, None, text=text)
     try:
         _compose(yaml.parse(text, Loader=_Loader), result, len(text) + 1000, max_depth)
     except yaml.MarkedYAMLError as exc:
@@ -175,6 +215,7 @@ def _scalar(event: Any, name: str) -> Any:
 def _compose(events: Any, out: LoadedYaml, budget: int, max_depth: int) -> None:
     name = out.file
     positions = out.positions
+    scalars = out.scalars
     stack: list[_Frame] = []
     anchors: dict[str, tuple[Any, int]] = {}
     open_anchors: set[str] = set()
@@ -230,7 +271,10 @@ def _compose(events: Any, out: LoadedYaml, budget: int, max_depth: int) -> None:
                 frame.key = value
                 frame.key_pos = _pos(event.start_mark)
                 continue
-            attach(value, event.start_mark, 1)
+            at = attach(value, event.start_mark, 1)
+            if isinstance(value, str) and stack:
+                scalars[at] = ScalarSpan(event.start_mark.index, event.end_mark.index,
+                                         event.style or "")
             if event.anchor is not None:
                 anchors[event.anchor] = (value, 1)
         elif kind is yaml.MappingStartEvent or kind is yaml.SequenceStartEvent:
