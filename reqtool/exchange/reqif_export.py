@@ -7,6 +7,7 @@ so that ``reqtool import`` gives the same models back (see ``reqif_profile``).
 from __future__ import annotations
 
 import datetime
+import html
 import json
 import os
 import re
@@ -17,6 +18,7 @@ from typing import Any
 from reqif.models.reqif_core_content import ReqIFCoreContent  # type: ignore[import-untyped]
 from reqif.models.reqif_data_type import (  # type: ignore[import-untyped]
     ReqIFDataTypeDefinitionString,
+    ReqIFDataTypeDefinitionXHTML,
 )
 from reqif.models.reqif_namespace_info import (  # type: ignore[import-untyped]
     ReqIFNamespaceInfo,
@@ -58,6 +60,7 @@ from reqtool.load.diagnostics import Position, SourceError
 from reqtool.load.model import RequirementDocument
 
 _STRING = SpecObjectAttributeType.STRING
+_XHTML = SpecObjectAttributeType.XHTML
 _NOT_XML = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ufffe\uffff\ud800-\udfff]")
 _ATTRIBUTE_VALUE = re.compile(r'="([^"]*)"')
 _WHITESPACE_REFS = {"\n": "&#10;", "\r": "&#13;", "\t": "&#9;"}
@@ -105,12 +108,22 @@ def _check_xml_text(text: str, doc: ExportedDocument, path: tuple[str | int, ...
                           position)
 
 
-def _definitions(fields: Sequence[str], make_id: Any, stamp: str,
+def _definitions(fields: Sequence[str], make_id: Any, stamp: str, xhtml: bool = False,
                  ) -> list[SpecAttributeDefinition]:
-    return [SpecAttributeDefinition(attribute_type=_STRING, identifier=make_id(f),
-                                    datatype_definition=profile.STRING_TYPE,
-                                    long_name=profile.attribute_name(f), last_change=stamp)
+    def prose(name: str) -> bool:
+        return xhtml and name in profile.XHTML_FIELDS
+
+    return [SpecAttributeDefinition(
+                attribute_type=_XHTML if prose(f) else _STRING, identifier=make_id(f),
+                datatype_definition=profile.XHTML_TYPE if prose(f) else profile.STRING_TYPE,
+                long_name=profile.attribute_name(f), last_change=stamp)
             for f in fields]
+
+
+def xhtml_value(text: str) -> str:
+    """``text`` as the XHTML of a ReqIF attribute: one ``div``, line breaks as ``br``."""
+    lines = (html.escape(line, quote=False) for line in text.split("\n"))
+    return f"<xhtml:div>{'<xhtml:br/>'.join(lines)}</xhtml:div>"
 
 
 def build_bundle(documents: Sequence[ExportedDocument], title: str = "reqtool export"
@@ -156,8 +169,10 @@ def build_bundle(documents: Sequence[ExportedDocument], title: str = "reqtool ex
                 text = _field_text(field, value)
                 _check_xml_text(text, exported, ("requirements", index, field),
                                 f"{item['id']}: {field}")
+                prose = field in profile.XHTML_FIELDS
                 attributes.append(SpecObjectAttribute(
-                    attribute_type=_STRING, value=text,
+                    attribute_type=_XHTML if prose else _STRING,
+                    value=xhtml_value(text) if prose else text,
                     definition_ref=profile.requirement_attribute_id(field)))
             identifier = object_ids[item["id"]]
             spec_objects.append(ReqIFSpecObject(
@@ -191,7 +206,8 @@ def build_bundle(documents: Sequence[ExportedDocument], title: str = "reqtool ex
             identifier=profile.REQUIREMENT_TYPE, long_name="reqtool requirement",
             last_change=stamp,
             attribute_definitions=_definitions(profile.ALL_REQUIREMENT_FIELDS,
-                                               profile.requirement_attribute_id, stamp)),
+                                               profile.requirement_attribute_id, stamp,
+                                               xhtml=True)),
         ReqIFSpecObjectType(
             identifier=profile.HEADING_TYPE, long_name="reqtool heading", last_change=stamp,
             attribute_definitions=[SpecAttributeDefinition(
@@ -209,7 +225,8 @@ def build_bundle(documents: Sequence[ExportedDocument], title: str = "reqtool ex
     content = ReqIFReqIFContent(
         data_types=[ReqIFDataTypeDefinitionString(
             identifier=profile.STRING_TYPE, long_name="text", max_length="1000000",
-            last_change=stamp)],
+            last_change=stamp), ReqIFDataTypeDefinitionXHTML(
+            identifier=profile.XHTML_TYPE, long_name="formatted text", last_change=stamp)],
         spec_types=spec_types, spec_objects=spec_objects, spec_relations=relations,
         specifications=specifications)
     header = ReqIFReqIFHeader(

@@ -27,7 +27,7 @@ from reqif.reqif_bundle import ReqIFBundle  # type: ignore[import-untyped]
 from reqtool.exchange import reqif_profile as profile
 from reqtool.exchange.field_mapping import FieldMap, name_key
 from reqtool.exchange.imported import ImportedDocument, SourceLocation
-from reqtool.exchange.reqif_objects import NoteBook, ObjectEntry, convert_object
+from reqtool.exchange.reqif_objects import PREFIX_NAMES, NoteBook, ObjectEntry, convert_object
 from reqtool.exchange.reqifz_archive import safe_member_path
 from reqtool.exchange.xml_screening import screen_xml
 from reqtool.load.diagnostics import Position, SourceError
@@ -104,6 +104,25 @@ def xhtml_text(markup: str) -> str:
     return re.sub(r"\n{3,}", "\n\n", text)
 
 
+def xhtml_exact(markup: str) -> str:
+    """The text reqtool wrote as XHTML (``xhtml_value``), every character as it was."""
+    parser = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False)
+    try:
+        root = etree.fromstring(f"<root>{markup}</root>".encode(), parser)
+    except etree.XMLSyntaxError:
+        return xhtml_text(markup)
+    parts: list[str] = []
+    for node in root.iter():
+        tag = etree.QName(node).localname if isinstance(node.tag, str) else ""
+        if tag == "br":
+            parts.append("\n")
+        elif node.text and tag != "root":
+            parts.append(node.text)
+        if node is not root and node.tail and node.getparent() is not root:
+            parts.append(node.tail)
+    return "".join(parts)
+
+
 class _Converter:
     def __init__(self, parts: Sequence[ParsedReqif], name: str, field_map: FieldMap) -> None:
         self.parts = parts
@@ -119,6 +138,7 @@ class _Converter:
             for ref, spec_object in lookup.spec_objects_lookup.items():
                 self.objects.setdefault(ref, (spec_object, part))
         self.entries: dict[str, ObjectEntry] = {}
+        self.prefix = ""  # the DOORS module prefix of the specification being read
         self.stated: set[str] = set()
         self.used: set[str] = set()  # derived_from given as an attribute (reqtool's own)
         self.empty = 0
@@ -134,6 +154,9 @@ class _Converter:
 
     def value_text(self, attribute: Any, definition: Any) -> str:
         kind = attribute.attribute_type
+        if kind is SpecObjectAttributeType.XHTML and attribute.definition_ref.startswith(
+                "reqtool-attribute-"):
+            return xhtml_exact(attribute.value_stripped_xhtml or str(attribute.value))
         if kind is SpecObjectAttributeType.XHTML:
             return xhtml_text(attribute.value_stripped_xhtml or str(attribute.value))
         if kind is SpecObjectAttributeType.ENUMERATION:
@@ -172,7 +195,7 @@ class _Converter:
             self.entries[ref] = convert_object(
                 self.attributes(spec_object.attributes, type_ref), spec_object.identifier,
                 spec_object.long_name, spec_object.description,
-                getattr(spec_type, "long_name", None), self.field_map, self.notes)
+                getattr(spec_type, "long_name", None), self.field_map, self.notes, self.prefix)
             item = self.entries[ref].item
             if "derived_from" in item:
                 self.stated.add(ref)
@@ -240,8 +263,11 @@ class _Converter:
         data: dict[str, Any] = {}
         extra: list[tuple[str, str]] = []
         file_name = None
+        self.prefix = ""
         for label, text, _ in self.attributes(spec.values, spec.specification_type):
             key = name_key(label)
+            if key in PREFIX_NAMES:
+                self.prefix = text
             if key == profile.FILE_ATTRIBUTE:
                 file_name = text
             elif key in profile.DOCUMENT_ATTRIBUTES and key not in data:

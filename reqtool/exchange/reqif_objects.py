@@ -28,7 +28,7 @@ _NOT_ID = re.compile(r"[^A-Za-z0-9_.:/\[\]-]+")
 _HEADING_WORDS = frozenset({"heading", "section", "chapter", "header", "title"})
 _TYPE_NAMES = frozenset({"kind", "type", "object_type", "element_type", "category", "typ",
                          "requirement_type", "item_type", "work_item_type"})
-_PREFIX_NAMES = frozenset({"reqif_prefix", "prefix", "object_prefix"})
+PREFIX_NAMES = _PREFIX_NAMES = frozenset({"reqif_prefix", "prefix", "object_prefix"})
 _CHAPTER_NAMES = frozenset({"reqif_chaptername", "object_heading", "chapter_name"})
 _TEXT_NAMES = frozenset({"reqif_text", "object_text"})
 _TEXT_WORDS = ("text", "txt", "string", "content", "statement", "desc")
@@ -94,8 +94,10 @@ def _is_heading_word(text: str) -> bool:
 
 def convert_object(attributes: list[tuple[str, str, bool]], identifier: str,
                    long_name: str | None, description: str | None, type_name: str | None,
-                   field_map: FieldMap, notes: NoteBook) -> ObjectEntry:
-    """The entry for one SPEC-OBJECT from its ``(label, text, ours)`` attributes."""
+                   field_map: FieldMap, notes: NoteBook, module_prefix: str = ""
+                   ) -> ObjectEntry:
+    """The entry for one SPEC-OBJECT from its ``(label, text, ours)`` attributes;
+    ``module_prefix``: the ReqIF.Prefix of its DOORS module (the SPECIFICATION)."""
     by_key = {name_key(label): text for label, text, _ in attributes}
     chapter = next((by_key[k] for k in _CHAPTER_NAMES if by_key.get(k)), "")
     text = next((by_key[k] for k in _TEXT_NAMES if by_key.get(k)), "")
@@ -109,7 +111,7 @@ def convert_object(attributes: list[tuple[str, str, bool]], identifier: str,
         return ObjectEntry(" ".join(title.split()), {})
     item: dict[str, Any] = {}
     extra: list[tuple[str, str]] = []
-    prefix = next((by_key[k] for k in _PREFIX_NAMES if by_key.get(k)), "")
+    prefix = next((by_key[k] for k in _PREFIX_NAMES if by_key.get(k)), module_prefix)
     for label, value, ours in attributes:
         if name_key(label) in _PREFIX_NAMES:
             continue

@@ -15,6 +15,10 @@ import re
 from reqtool.exchange.document_data import HEADER_FIELDS, REQUIREMENT_FIELDS
 
 STRING_TYPE = "reqtool-string"
+XHTML_TYPE = "reqtool-xhtml"
+# Prose is written as XHTML (ReqIF.Text), as DOORS and StrictDoc write and read it; a
+# STRING attribute loses non-ASCII text in some of them (StrictDoc showed ±3° as Â±3Â°).
+XHTML_FIELDS = frozenset({"text"})
 REQUIREMENT_TYPE = "reqtool-requirement-type"
 DOCUMENT_TYPE = "reqtool-document-type"
 DERIVED_FROM_TYPE = "reqtool-derived-from-type"

@@ -77,16 +77,16 @@ class _Placement:
         index = self.entry_at(at.line)
         location = self.locations[index] if index is not None and index < len(
             self.locations) else None
-        if location is None:
+        if location is None or index is None:
             return
         finding.file = location.file
         finding.position = location.position
         finding.where = location.where
         for name, cell in location.fields.items():
             place = self.loaded.positions.get(("requirements", index, name))
-            if place is not None and place.line == at.line and index is not None:
+            if place is not None and place.line == at.line:
                 finding.where = cell
-        offset = self.text_offset(index, at) if index is not None else None
+        offset = self.text_offset(index, at)
         if offset is not None and location.where is not None:
             finding.where = f"{location.where}:{location.text_offset + offset + 1}"
 

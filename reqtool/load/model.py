@@ -90,7 +90,7 @@ Length = Annotated[Quantity, QuantityField((LENGTH,))]
 
 RequirementId = Annotated[
     StrictStr,
-    Field(pattern=r"^[A-Za-z][A-Za-z0-9_.:/-]*$", max_length=120,
+    Field(pattern=r"^[A-Za-z0-9_][A-Za-z0-9_.:/\[\]-]*$", max_length=120,
           description="Unique across the project, e.g. 'A5-TVC-1'"),
 ]
 
