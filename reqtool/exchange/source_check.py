@@ -86,7 +86,8 @@ class _Placement:
             place = self.loaded.positions.get(("requirements", index, name))
             if place is not None and place.line == at.line:
                 finding.where = cell
-        offset = self.text_offset(index, at)
+        given = finding.data.get("text_offset")  # prose findings say where in the text
+        offset = given if isinstance(given, int) else self.text_offset(index, at)
         if offset is not None and location.where is not None:
             finding.where = f"{location.where}:{location.text_offset + offset + 1}"
 
