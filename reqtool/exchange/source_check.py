@@ -82,7 +82,7 @@ class _Placement:
         finding.file = location.file
         finding.position = location.position
         finding.where = location.where
-        for name, cell in location.fields.items():
+        for name, cell in (location.fields if finding.rule != "missing-field" else {}).items():
             place = self.loaded.positions.get(("requirements", index, name))
             if place is not None and place.line == at.line:
                 finding.where = cell
