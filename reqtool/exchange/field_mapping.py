@@ -9,6 +9,7 @@ with a ``[columns]`` table), then reqtool's own names, then common aliases (``Re
 from __future__ import annotations
 
 import difflib
+import functools
 import json
 import math
 import re
@@ -52,6 +53,7 @@ ALIASES = {
 }
 
 
+@functools.lru_cache(maxsize=4096)
 def name_key(name: str) -> str:
     """``'Max angle'`` -> ``'max_angle'``: the form names are compared in."""
     return re.sub(r"[^a-z0-9]+", "_", name.strip().lower()).strip("_")
@@ -75,6 +77,8 @@ class FieldMap:
 
     user: dict[str, str] = field(default_factory=dict)
     relations: dict[str, str] = field(default_factory=dict)
+    _known: dict[str, tuple[str | None, str | None]] = field(default_factory=dict,
+                                                             repr=False, compare=False)
 
     def relation_field(self, name: str) -> str | None:
         """The field the user mapped relation type ``name`` to, or None."""
@@ -82,6 +86,12 @@ class FieldMap:
 
     def field_for(self, name: str) -> tuple[str | None, str | None]:
         """The field that ``name`` maps to (or None) and the unit its name states."""
+        known = self._known.get(name)
+        if known is None:
+            known = self._known[name] = self._field_for(name)
+        return known
+
+    def _field_for(self, name: str) -> tuple[str | None, str | None]:
         base, unit = split_unit(name)
         for candidate in (name.strip(), base):
             mapped = self.user.get(candidate.lower()) or self.user.get(name_key(candidate))

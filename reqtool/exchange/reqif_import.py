@@ -237,8 +237,9 @@ class _Converter:
                     and spec_type.long_name else relation.relation_type_ref)
         if source is None or target is None or source.heading is not None or \
                 target.heading is not None:
-            self.notes.add(f"relation '{label}' from {relation.source} to {relation.target} "
-                           "does not join two imported requirements; not imported")
+            self.notes.group("{count} relations do not join two imported requirements (an "
+                             "end is a heading, empty or missing); not imported",
+                             f"'{label}' from {relation.source} to {relation.target}")
             return
         mapped = (self.field_map.relation_field(label)
                   or self.field_map.relation_field(relation.relation_type_ref))

@@ -150,7 +150,8 @@ def convert_object(attributes: list[tuple[str, str, bool]], identifier: str,
             extra.append(("LONG-NAME", long_name))
     if description:
         extra.append(("DESC", description))
-    if "text" not in item:
+    declared = any(field_map.field_for(label)[0] == "text" for label, _, _ in attributes)
+    if "text" not in item and not declared:
         found = next(((label, value) for label, value in extra if value.strip() and any(
             word in name_key(label) for word in _TEXT_WORDS)), None)
         if found is not None:

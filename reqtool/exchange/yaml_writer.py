@@ -30,14 +30,9 @@ def _represent_text(dumper: yaml.SafeDumper, value: str) -> yaml.ScalarNode:
 _DocumentDumper.add_representer(str, _represent_text)
 
 
-def render_yaml(data: dict[str, Any], comments: Iterable[str] = (), *,
-                width: int = 100) -> str:
-    """``data`` as a YAML document, preceded by ``comments`` as ``#`` lines.
-
-    A huge ``width`` keeps every one-line text on one line, so that a column in the YAML
-    is a character offset in the text (the in-memory check of a Word file relies on it).
-    """
+def render_yaml(data: dict[str, Any], comments: Iterable[str] = ()) -> str:
+    """``data`` as a YAML document, preceded by ``comments`` as ``#`` lines."""
     head = "".join(f"# {line}".rstrip() + "\n" for text in comments for line in text.split("\n"))
     body = yaml.dump(data, Dumper=_DocumentDumper, sort_keys=False, allow_unicode=True,
-                     default_flow_style=False, width=width)
+                     default_flow_style=False, width=100)
     return head + body

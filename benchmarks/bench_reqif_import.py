@@ -1,0 +1,75 @@
+"""Benchmark for issue 11: the 3,767-object ERTMS ReqIF file imports and checks in under
+10 s and 500 MB.
+
+The file is generated with the structure of the public subset-026 ReqIF conversions
+(``ertms_like_reqif.py`` says why it is generated: the 18 MB chapter is not in the stored
+copy of its repository). Each command runs in a fresh process, as a user runs it; the wall
+time is the best of ``--repeat`` runs, the memory the peak resident set size of the child.
+
+1. ``reqtool check FILE.reqif`` (import in memory, check, report): target < 10 s, < 500 MB.
+2. ``reqtool import FILE.reqif -o DIR`` (import, write YAML, check what was written).
+
+Run:  python benchmarks/bench_reqif_import.py [--objects 3767] [--repeat 3]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from ertms_like_reqif import build
+
+TARGET_S = 10.0
+TARGET_MB = 500.0
+
+
+def _run(command: list[str]) -> tuple[float, float, str]:
+    """Wall seconds, peak RSS in MB of the child, and its last line of output."""
+    wrapper = ("import resource, subprocess, sys, time; t = time.perf_counter(); "
+               "p = subprocess.run(sys.argv[1:], capture_output=True, text=True); "
+               "w = time.perf_counter() - t; "
+               "r = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss; "
+               "print(w, r / 1024, (p.stdout.strip().splitlines() or [''])[-1], sep='\\t')")
+    out = subprocess.run([sys.executable, "-c", wrapper, *command], capture_output=True,
+                         text=True, check=True).stdout.strip()
+    wall, rss, last = out.split("\t", 2)
+    return float(wall), float(rss), last
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--objects", type=int, default=3767)
+    parser.add_argument("--repeat", type=int, default=3)
+    args = parser.parse_args()
+    reqtool = str(Path(sys.executable).with_name("reqtool"))
+    with tempfile.TemporaryDirectory() as folder:
+        source = Path(folder) / "subset026-chapter3-like.reqif"
+        started = time.perf_counter()
+        text = build(args.objects)
+        source.write_text(text, encoding="utf-8")
+        print(f"generated {source.name}: {args.objects} SPEC-OBJECTs, "
+              f"{len(text.encode()) / 1e6:.1f} MB in {time.perf_counter() - started:.1f} s")
+        print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores "
+              f"(the machine is shared: wall times include waiting)")
+        for label, command in (
+                ("reqtool check", [reqtool, "check", str(source), "-q"]),
+                ("reqtool import", [reqtool, "import", str(source), "-o",
+                                    str(Path(folder) / "out"), "--force"])):
+            runs = [_run(command) for _ in range(args.repeat)]
+            wall = min(run[0] for run in runs)
+            rss = max(run[1] for run in runs)
+            print(f"{label:15s} best {wall:5.2f} s of {args.repeat} "
+                  f"({wall / TARGET_S:.2f} x the 10 s target), peak {rss:6.1f} MB "
+                  f"({rss / TARGET_MB:.2f} x the 500 MB target)")
+            print(f"{'':15s} {runs[0][2]}")
+
+
+if __name__ == "__main__":
+    main()
