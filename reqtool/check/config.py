@@ -9,6 +9,10 @@ slew_rate_tolerance = 0.05        # bandwidth/duty-cycle excess that is only a w
 [rules]                           # re-level or switch off any rule
 missing-parameter = "off"
 bandwidth-exceeds-slew-rate = "warning"
+
+[vocabulary]                      # words added to the language rules' lists
+vague-term = ["nominal", "state-of-the-art"]
+tbd = ["XXX"]
 ```
 """
 
@@ -32,6 +36,7 @@ PAPER_PARAMETERS = (
 )
 
 Level = Literal["off", "info", "warning", "error"]
+VOCABULARY_RULES = ("vague-term", "escape-clause", "open-ended", "combinator", "tbd")
 
 
 class _ConfigFile(BaseModel):
@@ -42,6 +47,7 @@ class _ConfigFile(BaseModel):
     required: list[str] = Field(default_factory=lambda: list(PAPER_PARAMETERS))
     slew_rate_tolerance: float = Field(0.05, ge=0, allow_inf_nan=False)
     rules: dict[str, Level] = Field(default_factory=dict)
+    vocabulary: dict[str, list[str]] = Field(default_factory=dict)
     analyses: list[str] = Field(default_factory=lambda: ["analyses"])
     output: str = "out"
 
@@ -57,6 +63,7 @@ class CheckConfig:
     required: tuple[str, ...] = PAPER_PARAMETERS
     slew_rate_tolerance: float = 0.05
     levels: dict[str, Severity | None] = field(default_factory=dict)
+    vocabulary: dict[str, tuple[str, ...]] = field(default_factory=dict)
     analyses: tuple[str, ...] = ("analyses",)
     output: str = "out"
 
@@ -130,11 +137,19 @@ def load_config(path: Path | None, root: Path | None = None) -> CheckConfig:
         if kind not in KIND_NAMES:
             raise SourceError(shown, f"unknown requirement kind '{kind}' in required; use "
                               f"one of: {', '.join(KIND_NAMES)}", _key_position(text, "required"))
+    for rule, phrases in parsed.vocabulary.items():
+        if rule not in VOCABULARY_RULES:
+            raise SourceError(shown, f"unknown word list '{rule}' in [vocabulary]; use one of: "
+                              f"{', '.join(VOCABULARY_RULES)}", _key_position(text, rule))
+        if any(not phrase.strip() for phrase in phrases):
+            raise SourceError(shown, f"[vocabulary] {rule}: an empty word; remove it",
+                              _key_position(text, rule))
     levels = {name: None if level == "off" else Severity.parse(level)
               for name, level in parsed.rules.items()}
     return CheckConfig(
         root=path.parent.resolve(), file=shown, paths=tuple(parsed.paths),
         exclude=tuple(parsed.exclude), required=tuple(parsed.required),
         slew_rate_tolerance=parsed.slew_rate_tolerance, levels=levels,
+        vocabulary={k: tuple(v) for k, v in parsed.vocabulary.items()},
         analyses=tuple(parsed.analyses), output=parsed.output,
     )

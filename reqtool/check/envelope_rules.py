@@ -12,6 +12,8 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from reqtool.check.config import CheckConfig
+from reqtool.check.language_rules import check_language
+from reqtool.check.prose_checks import field_mismatches, inferred_entries
 from reqtool.check.rules import RULES
 from reqtool.load.diagnostics import Finding, Position, Severity
 from reqtool.load.documents import Entry, LoadedDocument
@@ -21,6 +23,7 @@ from reqtool.load.model import (
     DutyCycle,
     OperatingTime,
     SlewRate,
+    TextRequirement,
     VectorAngle,
 )
 from reqtool.load.quantities import Quantity, floor_to_digits, format_number
@@ -87,11 +90,19 @@ def _rate(value: float, digits: int = 3) -> str:
 
 
 class _DocumentCheck:
-    def __init__(self, doc: LoadedDocument, config: CheckConfig) -> None:
+    def __init__(self, doc: LoadedDocument, config: CheckConfig,
+                 inferred: list[Entry] | None = None) -> None:
         self.doc = doc
         self.config = config
         self.findings: list[Finding] = []
         self.summary = DocumentSummary(doc.file, doc.title, doc.items)
+        # what the physics rules see: typed requirements and those read from prose
+        self.entries = [e for e in doc.entries if not isinstance(e.requirement,
+                                                                 TextRequirement)]
+        self.entries += inferred or []
+        self.entries.sort(key=lambda e: e.index)
+        self.beta_entry: Entry | None = None
+        self.rate_entry: Entry | None = None
 
     def emit(self, rule: str, entry: Entry | None, message: str, notes: tuple[str, ...] = (),
              data: dict[str, Any] | None = None, position: Position | None = None,
@@ -99,6 +110,15 @@ class _DocumentCheck:
         level = self.config.severity(rule, severity or RULES[rule].severity)
         if level is None:
             return
+        if entry is not None and entry.inference is not None:
+            message = f"{message} (inferred from the text: \"{entry.inference.quote}\")"
+            data = {**(data or {}), "inferred_from_text": entry.inference.quote,
+                    "text_offset": entry.inference.start, "text_end": entry.inference.end}
+        for source, what in ((self.beta_entry, "β_max"), (self.rate_entry, "ω_SR")):
+            if source is not None and source is not entry and source.inference is not None \
+                    and any(source.requirement.id in line for line in (message, *notes)):
+                notes = (*notes, f"{what} of {source.requirement.id} is inferred from the text: "
+                                 f"\"{source.inference.quote}\".")
         self.findings.append(Finding(
             rule, level, self.doc.file, message,
             requirement=entry.requirement.id if entry else None,
@@ -106,12 +126,19 @@ class _DocumentCheck:
             notes=notes, data=data or {}))
 
     def of(self, cls: type) -> list[Entry]:
-        return [e for e in self.doc.entries if isinstance(e.requirement, cls)]
+        return [e for e in self.entries if isinstance(e.requirement, cls)]
 
     # -- the envelope ------------------------------------------------------------------
     def envelope(self) -> tuple[Entry | None, Entry | None]:
-        beta_entry = min(self.of(VectorAngle), default=None, key=_angle_value)
-        rate_entry = max(self.of(SlewRate), default=None, key=_rate_value)
+        # β_max: the tightest max; a min counts only where no requirement gives a max.
+        angles = self.of(VectorAngle)
+        capped = [e for e in angles if _bound(e, "max") is not None]
+        beta_entry = (min(capped, key=lambda e: _bound(e, "max") or 0.0) if capped else
+                      max(angles, default=None, key=lambda e: _bound(e, "min") or 0.0))
+        # ω_SR: the highest guaranteed min; a max-only slew rate guarantees nothing.
+        rate_entry = max((e for e in self.of(SlewRate) if _bound(e, "min") is not None),
+                         default=None, key=lambda e: _bound(e, "min") or 0.0)
+        self.beta_entry, self.rate_entry = beta_entry, rate_entry
         s = self.summary
         if beta_entry is not None:
             s.vector_angle_deg = _angle_value(beta_entry)
@@ -135,12 +162,15 @@ class _DocumentCheck:
         severity = Severity.WARNING if ratio - 1.0 <= tolerance else Severity.ERROR
         excess = (f"{format_number(ratio, 2)}× " if ratio >= 2.0 else
                   f"{format_number(100.0 * (ratio - 1.0), 2)} % above ")
+        notes = [fix]
+        if ratio - 1.0 <= 2.0 * tolerance:  # only near the tolerance does it explain anything
+            notes.append(f"Within the {format_number(100 * tolerance, 2)} % tolerance this is "
+                         "a warning, beyond it an error (`slew_rate_tolerance`).")
         self.emit(
             rule, entry,
             f"{what} needs a slew rate of {_rate(need)} (Eq. 2), {excess}"
             f"the {_rate(s.slew_rate_deg_s, 4)} of {s.slew_rate_requirement}.",
-            (fix, f"Within the {format_number(100 * tolerance, 2)} % tolerance this is a "
-                  "warning, beyond it an error (`slew_rate_tolerance`)."),
+            tuple(notes),
             {**data, "required_slew_rate_deg_s": need, "slew_rate_deg_s": s.slew_rate_deg_s,
              "excess_ratio": ratio},
             position=position, severity=severity)
@@ -176,9 +206,10 @@ class _DocumentCheck:
                           {"amplitude_deg": amplitude, "vector_angle_deg": s.vector_angle_deg},
                           position=where)
             if s.slew_rate_deg_s is not None and reach is not None:
+                lower = min(reach, s.vector_angle_deg or reach)
                 fix = (f"At {_rate(s.slew_rate_deg_s, 4)}, {format_number(f, 4)} Hz is reachable "
                        f"up to {_deg(reach, 3)} (Eq. 3): lower the amplitude to "
-                       f"{format_number(floor_to_digits(reach, 3), 3)} deg, the bandwidth to "
+                       f"{format_number(floor_to_digits(lower, 3), 3)} deg, the bandwidth to "
                        f"{format_number(floor_to_digits(eq.envelope_frequency(s.slew_rate_deg_s, amplitude), 3), 3)} Hz, "  # noqa: E501
                        f"or raise ω_SR to {_rate(need)}.")
                 self.slew_excess("bandwidth-exceeds-slew-rate", entry,
@@ -196,9 +227,18 @@ class _DocumentCheck:
                 line += (f", {format_number(need / s.slew_rate_deg_s, 2)}× the "
                          f"{_rate(s.slew_rate_deg_s, 4)} of {s.slew_rate_requirement}")
             notes.append(line + ".")
-        if reach is not None:
+        beta = s.vector_angle_deg
+        frequency = format_number(req.min.value, 4)
+        if reach is not None and beta is not None and reach >= beta:
+            # below the design point the whole angle range is reachable: never suggest more
+            notes.append(
+                f"{frequency} Hz is below the design point D_P = "
+                f"{format_number(s.design_point_hz or 0.0, 2)} Hz (Eq. 4): with ω_SR = "
+                f"{_rate(s.slew_rate_deg_s or 0, 4)} it is reachable at full β_max = "
+                f"{_deg(beta, 4)}. State the amplitude, e.g. `amplitude: "
+                f"{format_number(beta, 4)} deg`.")
+        elif reach is not None:
             safe = floor_to_digits(reach, 2)
-            frequency = format_number(req.min.value, 4)
             notes.append(
                 f"With ω_SR = {_rate(s.slew_rate_deg_s or 0, 4)}, {frequency} "
                 f"Hz is reachable up to {_deg(reach)} (Eq. 3). State the amplitude, e.g. "
@@ -285,7 +325,7 @@ class _DocumentCheck:
 
     def conflicts(self) -> None:
         groups: dict[tuple[str, str | None], list[tuple[Entry, str, Quantity]]] = {}
-        for entry in self.doc.entries:
+        for entry in self.entries:
             req = entry.requirement
             lo, hi = getattr(req, "min", None), getattr(req, "max", None)
             key = (req.kind, getattr(req, "dimension", None))
@@ -314,7 +354,9 @@ class _DocumentCheck:
                       position=later[0].field_position(later[1]))
 
     def completeness(self) -> None:
-        present = {e.requirement.kind for e in self.doc.entries}
+        present: set[str] = {e.requirement.kind for e in self.entries}
+        # a requirement that failed validation is reported already: its kind is present
+        present |= {d.kind for d in self.doc.ids if d.kind}
         missing = [k for k in self.config.required if k not in present]
         if missing and self.doc.entries:
             names = ", ".join(PARAMETER_NAMES.get(k, k) for k in missing)
@@ -336,20 +378,18 @@ class _DocumentCheck:
                         "slew_rate_deg_s": s.slew_rate_deg_s})
 
 
+def _bound(entry: Entry, name: str) -> float | None:
+    quantity = getattr(entry.requirement, name, None)
+    return quantity.value if isinstance(quantity, Quantity) else None
+
+
 def _angle_value(entry: Entry) -> float:
-    req = entry.requirement
-    assert isinstance(req, VectorAngle)
-    bound = req.max or req.min
-    assert bound is not None
-    return bound.value
+    value = _bound(entry, "max")
+    return value if value is not None else _bound(entry, "min") or 0.0
 
 
 def _rate_value(entry: Entry) -> float:
-    req = entry.requirement
-    assert isinstance(req, SlewRate)
-    bound = req.min or req.max
-    assert bound is not None
-    return bound.value
+    return _bound(entry, "min") or 0.0
 
 
 STEPS: tuple[Callable[[_DocumentCheck], None], ...] = (
@@ -361,8 +401,12 @@ STEPS: tuple[Callable[[_DocumentCheck], None], ...] = (
 def check_document(doc: LoadedDocument, config: CheckConfig) -> tuple[DocumentSummary,
                                                                        list[Finding]]:
     """Run every per-document rule; return the envelope summary and the findings."""
-    check = _DocumentCheck(doc, config)
+    inferred, findings = inferred_entries(doc, config)
+    check = _DocumentCheck(doc, config, inferred)
     check.envelope()
     for step in STEPS:
         step(check)
-    return check.summary, check.findings
+    findings += check.findings
+    findings += field_mismatches(doc, config)
+    findings += check_language(doc, config)
+    return check.summary, findings

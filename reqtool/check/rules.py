@@ -132,6 +132,73 @@ _RULES = (
          "The largest amplitude reachable at a stated bandwidth (Eq. 3).",
          "For each bandwidth, β = ω_SR / (2π B_w) is the largest amplitude the document's "
          "slew rate allows at that frequency."),
+    Rule("inferred-from-text", Severity.INFO,
+         "The parameters read from the text of a `kind: text` requirement.",
+         "reqtool reads the paper's parameters from prose (\"a slew rate of at least "
+         "15 °/s\", \"bandwidth of 10 Hz at an amplitude of 0.1°\", \"±1.5° at 1.5 Hz "
+         "for 10 s\") with their bounds (\"at least\", \"not less than\", \"≥\", "
+         "\"up to\", \"shall not exceed\", \"between ... and\") through the same quantity "
+         "parser as typed fields. What was read is checked by every physics rule as if "
+         "typed, and each such finding says \"inferred from the text\" and quotes the "
+         "words. This finding lists what was read, at the words it was read from; see "
+         "[prose requirements](prose.md)."),
+    Rule("text-field-mismatch", Severity.ERROR,
+         "The text of a typed requirement states another value or bound than its fields.",
+         "A typed requirement's `text` is read like a `kind: text` one; a value of the same "
+         "parameter that differs from the field (beyond the precision the text is written "
+         "to: `62.8 rad/s` agrees with `10 Hz`), or an explicit bound of the other sense "
+         "(\"at most 20 °/s\" for a `min`), is an error: one of the two is stale."),
+    Rule("vague-term", Severity.WARNING,
+         "A vague term that cannot be verified (INCOSE GtWR R7).",
+         "Words such as *adequate*, *sufficient*, *fast*, *as appropriate*, *minimal*, "
+         "*user-friendly* leave the requirement open to interpretation: state the measurable "
+         "value instead (INCOSE Guide to Writing Requirements, rule R7; ISO/IEC/IEEE "
+         "29148:2018, 5.2.7). The list is `vocabulary/vague-term.txt`; extend it with "
+         "`[vocabulary] vague-term = [...]` in the project config."),
+    Rule("escape-clause", Severity.WARNING,
+         "An escape clause that makes the requirement optional (INCOSE GtWR R8).",
+         "*If possible*, *where practicable*, *as far as possible*, *if necessary* let the "
+         "supplier decide whether the requirement applies (INCOSE GtWR R8; the loopholes of "
+         "ISO/IEC/IEEE 29148:2018, 5.2.7). State the condition explicitly or drop the "
+         "clause. Extend with `[vocabulary] escape-clause = [...]`."),
+    Rule("open-ended", Severity.WARNING,
+         "An open-ended clause: the list it ends is not closed (INCOSE GtWR R9).",
+         "*etc.*, *and so on*, *including but not limited to* make the requirement "
+         "unverifiable: nobody can show it is met (INCOSE GtWR R9; ISO/IEC/IEEE "
+         "29148:2018, 5.2.7). List every item, or write one requirement per item. Extend "
+         "with `[vocabulary] open-ended = [...]`."),
+    Rule("combinator", Severity.WARNING,
+         "A combinator that joins requirements or conditions (INCOSE GtWR R19).",
+         "*and/or*, *unless*, *but*, *otherwise*, *whereas*, *as well as* combine several "
+         "thoughts in one statement and make it ambiguous which applies (INCOSE GtWR R19; "
+         "R17 for the oblique *and/or*). Plain *and* and *or* are not listed: in TVC "
+         "specifications they mostly join the values of one parameter (\"±1.5° at 1.5 Hz "
+         "and ±0.5° at 5 Hz\"); `multiple-shall` finds two requirements in one statement. "
+         "Extend with `[vocabulary] combinator = [...]`."),
+    Rule("tbd", Severity.WARNING,
+         "A placeholder (TBD, TBC, TBR, TBS): the requirement is not complete.",
+         "A requirement is complete only when it holds no \"to be determined\" "
+         "(ISO/IEC/IEEE 29148:2018, 5.2.5, complete; INCOSE GtWR characteristic C4). "
+         "Each placeholder is reported at its word so that open items can be tracked. "
+         "Extend with `[vocabulary] tbd = [...]`."),
+    Rule("no-shall", Severity.WARNING,
+         "The text has no *shall* or *must*: it is not a requirement statement.",
+         "A requirement is a binding statement: \"The actuator shall ...\" (ISO/IEC/IEEE "
+         "29148:2018, 5.2.4; INCOSE GtWR R1 structured statements). A text written with "
+         "*will*, *should*, *is* or as a bare value is a description, a goal or a note; "
+         "rewrite it with *shall*, or move it to `rationale`."),
+    Rule("multiple-shall", Severity.WARNING,
+         "More than one *shall* in one statement: more than one requirement (INCOSE GtWR "
+         "R18).",
+         "Each requirement expresses a single thought (INCOSE GtWR R18, single-thought "
+         "sentence), so that it can be verified and traced on its own. Split the text into "
+         "one requirement per *shall*; the finding is at the second one."),
+    Rule("missing-unit", Severity.WARNING,
+         "A number that should carry a unit and does not (INCOSE GtWR R6).",
+         "A value of a TVC parameter written without its unit (\"a slew rate of at least "
+         "15\") cannot be read, checked or verified: 15 what? Write the unit (INCOSE GtWR "
+         "R6, units of measure). Counts (\"3 cycles\", \"2 actuators\") and references "
+         "(\"Table 1\", \"section 3.2\") are not reported."),
 )
 
 RULES: dict[str, Rule] = {rule.name: rule for rule in _RULES}

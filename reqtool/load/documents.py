@@ -24,6 +24,7 @@ from reqtool.load.model import (
     Heading,
     Requirement,
 )
+from reqtool.load.prose import ReadParameter
 from reqtool.load.yaml_reader import LoadedYaml, PathKey, read_yaml
 
 _REQUIREMENT_ADAPTER: TypeAdapter[AnyRequirement] = TypeAdapter(Requirement)
@@ -78,8 +79,12 @@ class Entry:
     position: Position
     source: LoadedYaml
     section: HeadingEntry | None = None
+    inference: ReadParameter | None = None  # set when the requirement was read from prose
 
     def field_position(self, *path: str | int) -> Position:
+        if self.inference is not None:
+            value = self.inference.value_for(*path)
+            return self.text_position(value.start if value else self.inference.start)
         return self.source.position(("requirements", self.index, *path)) or self.position
 
     def text_position(self, offset: int, field: str = "text") -> Position:

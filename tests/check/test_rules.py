@@ -76,6 +76,33 @@ CASES: dict[str, tuple[str, str]] = {
         "  - {id: T-4, kind: overshoot, max: 10 %, derived_from: [T-3]}\n",
         "  - {id: T-3, kind: overshoot, max: 10 %, derived_from: [T-4]}\n"
         "  - {id: T-4, kind: overshoot, max: 10 %}\n"),
+    "text-field-mismatch": (
+        "  - {id: T-3, kind: overshoot, max: 10 %, text: The overshoot shall not exceed 15 %.}\n",
+        "  - {id: T-3, kind: overshoot, max: 10 %, text: The overshoot shall not exceed 10 %.}\n"),
+    "vague-term": (
+        "  - {id: T-3, kind: text, text: The actuator shall respond adequately.}\n",
+        "  - {id: T-3, kind: text, text: The actuator shall respond within 0.2 s.}\n"),
+    "escape-clause": (
+        "  - {id: T-3, kind: text, text: The actuator shall be tested if possible.}\n",
+        "  - {id: T-3, kind: text, text: The actuator shall be tested.}\n"),
+    "open-ended": (
+        "  - {id: T-3, kind: text, text: 'The actuator shall withstand shock, vibration, etc.'}\n",
+        "  - {id: T-3, kind: text, text: The actuator shall withstand shock and vibration.}\n"),
+    "combinator": (
+        "  - {id: T-3, kind: text, text: The actuator shall move unless locked.}\n",
+        "  - {id: T-3, kind: text, text: The actuator shall move when unlocked.}\n"),
+    "tbd": (
+        "  - {id: T-3, kind: text, text: The actuator mass shall be TBD.}\n",
+        "  - {id: T-3, kind: text, text: The actuator mass shall be 20 kg.}\n"),
+    "no-shall": (
+        "  - {id: T-3, kind: text, text: The actuator moves the nozzle.}\n",
+        "  - {id: T-3, kind: text, text: The actuator shall move the nozzle.}\n"),
+    "multiple-shall": (
+        "  - {id: T-3, kind: text, text: The actuator shall move and shall lock.}\n",
+        "  - {id: T-3, kind: text, text: The actuator shall move and lock.}\n"),
+    "missing-unit": (
+        "  - {id: T-3, kind: text, text: The overshoot shall not exceed 10.}\n",
+        "  - {id: T-3, kind: text, text: The overshoot shall not exceed 10 %.}\n"),
 }
 
 
@@ -102,7 +129,7 @@ def test_every_rule_is_tested_or_informational() -> None:
     verify_rules = {rule for _, rule, _ in LINKS.values()} | {"orphan-requirement",
                                                               "childless-parent"}
     covered = set(CASES) | verify_rules | {"missing-parameter", "design-point",
-                                           "bandwidth-reach"}
+                                           "bandwidth-reach", "inferred-from-text"}
     assert covered == set(RULES)
 
 
