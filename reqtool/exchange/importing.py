@@ -9,6 +9,9 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
+from typing import Any
+
+from pydantic import TypeAdapter, ValidationError
 
 from reqtool.atomic_write import write_atomic
 from reqtool.exchange.document_data import ordered_requirement
@@ -20,7 +23,11 @@ from reqtool.exchange.reqifz_archive import MAX_MEMBER_BYTES, read_archive
 from reqtool.exchange.xlsx_import import read_xlsx
 from reqtool.exchange.yaml_writer import render_yaml
 from reqtool.load.diagnostics import SourceError
+from reqtool.load.model import Requirement
+from reqtool.load.prose import infer_requirement
 from reqtool.load.yaml_reader import parse_yaml
+
+_REQUIREMENT: TypeAdapter[Any] = TypeAdapter(Requirement)
 
 FORMATS = {".reqif": "reqif", ".xml": "reqif", ".reqifz": "reqifz", ".xlsx": "xlsx",
            ".docx": "docx"}
@@ -96,7 +103,8 @@ def plan_import(source: Path, output: Path, field_map: FieldMap, *, force: bool 
         used.add(target)
         data = dict(doc.data)
         data["requirements"] = [ordered_requirement(item) if isinstance(item, dict) else item
-                                for item in data.get("requirements", [])]
+                                for item in typed_from_prose(data.get("requirements", []),
+                                                             str(source), plan.notes)]
         head = [f"Imported from {source.name} by reqtool import."]
         if schema is not None:
             relative = os.path.relpath(schema, target.parent.resolve())
@@ -117,6 +125,41 @@ def plan_import(source: Path, output: Path, field_map: FieldMap, *, force: bool 
                 raise SourceError(str(target), "already exists; nothing was written (use "
                                   "--force to overwrite)")
     return plan
+
+
+def typed_from_prose(entries: list[Any], name: str, notes: list[str]) -> list[Any]:
+    """``kind: text`` requirements whose text states one parameter completely, written as
+    that typed requirement (the text kept, the fields read listed in ``inferred``)."""
+    out: list[Any] = []
+    typed: list[str] = []
+    stayed: list[str] = []
+    for entry in entries:
+        if not isinstance(entry, dict) or entry.get("kind") != "text":
+            out.append(entry)
+            continue
+        inferred = infer_requirement(entry)
+        valid = inferred is not None and _valid(inferred)
+        out.append(inferred if valid else entry)
+        (typed if valid else stayed).append(str(entry.get("id")))
+    if typed:
+        notes.append(f"{name}: {len(typed)} requirements read from their text as typed "
+                     f"fields (listed in 'inferred'): {_some(typed)}")
+    if stayed:
+        notes.append(f"{name}: {len(stayed)} requirements stayed kind: text (their text "
+                     f"states no one complete parameter): {_some(stayed)}")
+    return out
+
+
+def _some(ids: list[str]) -> str:
+    return ", ".join(ids[:5]) + (f" and {len(ids) - 5} more" if len(ids) > 5 else "")
+
+
+def _valid(item: dict[str, Any]) -> bool:
+    try:
+        _REQUIREMENT.validate_python(item)
+    except ValidationError:
+        return False
+    return True
 
 
 def write_plan(plan: ImportPlan) -> None:

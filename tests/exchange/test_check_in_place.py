@@ -173,3 +173,56 @@ def test_imported_yaml_starts_with_the_schema_modeline(tmp_path: Path, cli: Cli)
     assert first == ("# yaml-language-server: $schema="
                      "../schema/requirement-document.schema.json")
     assert read_yaml(written).data["requirements"][0]["heading"] == "1 Actuation"
+
+
+PHYSICS_RULES = {"bandwidth-without-amplitude", "bandwidth-exceeds-slew-rate",
+                 "duty-cycle-exceeds-slew-rate", "duty-cycle-exceeds-vector-angle",
+                 "missing-parameter", "design-point"}
+
+
+def test_ariane5_word_spec_gets_the_findings_of_the_yaml(tmp_path: Path) -> None:
+    """Done-when of issue 11: the paper's Table 1 values for Ariane 5 in prose, in Word."""
+    document = docx.Document()
+    document.add_paragraph("Ariane 5 SRB thrust vector control", style="Title")  # ¶1
+    document.add_heading("Actuation requirements", 1)  # ¶2
+    document.add_paragraph("A5-TVC-1: The TVC shall deflect the nozzle up to ±5° in any "
+                           "direction.")  # ¶3
+    document.add_paragraph("A5-TVC-2: The TVC shall provide a vector slew rate of at least "
+                           "15 °/s.")  # ¶4
+    document.add_paragraph("A5-TVC-3: The TVC shall have a bandwidth of 10 Hz.")  # ¶5
+    source = tmp_path / "ariane5.docx"
+    document.save(source)
+    root = Path(__file__).parents[2]
+    typed = check_sources([str(root / "requirements" / "ariane5.yaml")])
+    prose = check_sources([str(source)])
+
+    def physics(result: Any) -> list[tuple[str, str | None, str]]:
+        return sorted((f.rule, f.requirement, f.message.split(" (inferred")[0])
+                      for f in result.findings if f.rule in PHYSICS_RULES)
+
+    assert physics(prose) == physics(typed)
+    assert ("bandwidth-without-amplitude", "A5-TVC-3",
+            "bandwidth 10 Hz has no amplitude.") in physics(prose)
+    error = next(f for f in prose.findings if f.rule == "bandwidth-without-amplitude")
+    # at its paragraph, at the words it was read from ("bandwidth", character 32)
+    assert error.location.endswith("ariane5.docx:¶5:32")
+    assert "inferred from the text" in error.message
+    typed_error = next(f for f in typed.findings if f.rule == "bandwidth-without-amplitude")
+    assert error.notes[:2] == typed_error.notes[:2]  # the same numbers: 314 °/s, ±0.24°
+    design = {f.message for r in (prose, typed) for f in r.findings if f.rule == "design-point"}
+    assert design == {"design point D_P = 0.48 Hz at ±5° (Eq. 4)"}
+
+
+def test_import_writes_what_the_text_states_as_typed_fields(tmp_path: Path, cli: Cli) -> None:
+    source = _word(tmp_path / "spec.docx")
+    status, out, err = cli("import", str(source), "-o", str(tmp_path / "o"))
+    assert status == 0, err
+    entries = read_yaml(tmp_path / "o" / "spec.yaml").data["requirements"]
+    angle = next(e for e in entries if e.get("id") == "TVC-1")
+    assert angle == {"id": "TVC-1", "kind": "vector_angle", "max": "5 deg",
+                     "text": "The TVC shall deflect the nozzle up to ±5°.",
+                     "inferred": ["max"]}
+    prose = next(e for e in entries if e.get("id") == "P7")
+    assert prose["kind"] == "text"  # "qualified by test" states no parameter
+    assert "1 requirements read from their text as typed fields" in err
+    assert "1 requirements stayed kind: text" in err and "P7" in err
