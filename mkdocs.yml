@@ -23,6 +23,7 @@ nav:
       - Requirement format: reference/format.md
       - Rules: reference/rules.md
       - Prose requirements: reference/prose.md
+      - Word, ReqIF and Excel documents: reference/documents.md
   - Design: design.md
 validation:
   omitted_files: warn

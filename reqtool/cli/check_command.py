@@ -51,10 +51,15 @@ def use_colour(choice: str, stream: Any) -> bool:
 def run(args: argparse.Namespace) -> int:
     from reqtool.atomic_write import write_atomic
     from reqtool.check.runner import check_paths
+    from reqtool.exchange.source_check import check_sources, is_foreign
     from reqtool.report.findings import writer
 
     if args.fix or args.diff:
         from reqtool.cli.main import UsageError
+
+        if any(is_foreign(path) for path in args.paths):
+            raise UsageError("--fix and --diff change YAML documents; a Word, ReqIF or Excel "
+                             "file is checked where it is (run `reqtool import` to convert it)")
         from reqtool.exchange.unit_fix import fix_paths
 
         if args.diff and args.format != "text" and not args.output:
@@ -66,8 +71,6 @@ def run(args: argparse.Namespace) -> int:
             if args.fix:
                 print(f"{fixes.display}: fixed {len(fixes.fixes)} unit spelling(s)",
                       file=sys.stderr)
-    from reqtool.exchange.source_check import check_sources, is_foreign
-
     if any(is_foreign(path) for path in args.paths):
         result = check_sources(args.paths, config_file=args.config)
     else:

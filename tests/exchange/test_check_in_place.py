@@ -226,3 +226,11 @@ def test_import_writes_what_the_text_states_as_typed_fields(tmp_path: Path, cli:
     assert prose["kind"] == "text"  # "qualified by test" states no parameter
     assert "1 requirements read from their text as typed fields" in err
     assert "1 requirements stayed kind: text" in err and "P7" in err
+
+
+def test_fix_refuses_documents_of_other_tools(tmp_path: Path, cli: Cli) -> None:
+    source = _word(tmp_path / "spec.docx")
+    status, _, err = cli("check", "--fix", str(source))
+    assert status == 2 and "run `reqtool import` to convert it" in err
+    status, out, _ = cli("check", str(tmp_path / "missing.docx"))
+    assert status == 2 and "no such file" in out + _

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from collections.abc import Callable
 from pathlib import Path
 
@@ -171,3 +172,32 @@ def test_export_refuses_duplicate_ids(write: Write, tmp_path: Path, cli: Cli) ->
     status, _, err = cli("export", "--reqif", str(a), str(b), "-o", str(tmp_path / "o.reqif"))
     assert status == 2 and "X-1" in err and "cannot export" in err
     assert not (tmp_path / "o.reqif").exists()
+
+
+def test_text_is_xhtml_and_survives_the_strictdoc_reqif_parser(tmp_path: Path, cli: Cli,
+                                                                write: Write) -> None:
+    """StrictDoc's ``reqif`` library (what StrictDoc imports with) reads our text back as it
+    was: non-ASCII (±3°), markup characters and line breaks."""
+    from reqif.models.reqif_types import SpecObjectAttributeType
+    from reqif.parser import ReqIFParser
+
+    from reqtool.exchange.reqif_import import xhtml_text
+
+    text = "The nozzle shall deflect ±3° within 0.1 s <in> any & direction.\nSecond line: µ."
+    source = write("req/a.yaml", "document: D\nrequirements:\n  - id: D-1\n"
+                   "    kind: vector_angle\n    max: 3 deg\n"
+                   f"    text: {json.dumps(text, ensure_ascii=False)}\n")
+    status, _, err = cli("export", "--reqif", str(source.parent), "-o",
+                         str(tmp_path / "out.reqif"))
+    assert status == 0, err
+    bundle = ReqIFParser.parse(str(tmp_path / "out.reqif"))
+    values = [a for o in bundle.core_content.req_if_content.spec_objects
+              for a in o.attributes if a.definition_ref.endswith("-text")]
+    assert [a.attribute_type for a in values] == [SpecObjectAttributeType.XHTML]
+    # what an XHTML reader shows: the characters, with the <br/> as a line break
+    assert xhtml_text(values[0].value_stripped_xhtml) == text
+    assert "Â" not in values[0].value_stripped_xhtml
+    status, _, err = cli("import", str(tmp_path / "out.reqif"), "-o", str(tmp_path / "back"))
+    assert status == 0, err
+    back = read_yaml(next((tmp_path / "back").glob("*.yaml"))).data["requirements"][0]
+    assert back["text"] == text
