@@ -215,7 +215,7 @@ def test_ariane5_word_spec_gets_the_findings_of_the_yaml(tmp_path: Path) -> None
 
 def test_import_writes_what_the_text_states_as_typed_fields(tmp_path: Path, cli: Cli) -> None:
     source = _word(tmp_path / "spec.docx")
-    status, out, err = cli("import", str(source), "-o", str(tmp_path / "o"))
+    status, _, err = cli("import", str(source), "-o", str(tmp_path / "o"))
     assert status == 0, err
     entries = read_yaml(tmp_path / "o" / "spec.yaml").data["requirements"]
     angle = next(e for e in entries if e.get("id") == "TVC-1")
