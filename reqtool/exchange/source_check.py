@@ -131,8 +131,12 @@ def check_sources(paths: Sequence[str | Path], *, config_file: str | Path | None
         placements[f].display if f in placements else f for f in result.files))
     for loaded_doc in result.loaded:
         if loaded_doc.file in placements:
-            shown = placements[loaded_doc.file].display
-            loaded_doc.file = shown
+            placement = placements[loaded_doc.file]
+            shown = loaded_doc.file = placement.display
+            locations = placement.locations
             for declared in loaded_doc.ids:
                 declared.file = shown
+                place = locations[declared.index] if declared.index < len(locations) else None
+                if place is not None and place.position is not None:
+                    declared.position = place.position  # JUnit's line: the SPEC-OBJECT's
     return result

@@ -234,3 +234,15 @@ def test_fix_refuses_documents_of_other_tools(tmp_path: Path, cli: Cli) -> None:
     assert status == 2 and "run `reqtool import` to convert it" in err
     status, out, _ = cli("check", str(tmp_path / "missing.docx"))
     assert status == 2 and "no such file" in out + _
+
+
+def test_language_findings_at_the_word_in_the_paragraph(tmp_path: Path) -> None:
+    document = docx.Document()
+    document.add_paragraph("Intro paragraph without a requirement.")  # ¶1
+    document.add_paragraph("TVC-9: The actuator shall respond fast, if possible.")  # ¶2
+    document.save(tmp_path / "lang.docx")
+    result = check_sources([str(tmp_path / "lang.docx")])
+    where = {f.rule: f.where for f in result.findings}
+    text = "TVC-9: The actuator shall respond fast, if possible."
+    assert where["vague-term"] == f"¶2:{text.index('fast') + 1}"
+    assert where["escape-clause"] == f"¶2:{text.index('if possible') + 1}"
