@@ -30,17 +30,19 @@ TARGET_S = 10.0
 TARGET_MB = 500.0
 
 
-def _run(command: list[str]) -> tuple[float, float, str]:
-    """Wall seconds, peak RSS in MB of the child, and its last line of output."""
+def _run(command: list[str]) -> tuple[float, float, float, str]:
+    """Wall seconds, CPU seconds (user + system), peak RSS in MB of the child, and its last
+    line of output. On a loaded machine the CPU time is what the command costs."""
     wrapper = ("import resource, subprocess, sys, time; t = time.perf_counter(); "
                "p = subprocess.run(sys.argv[1:], capture_output=True, text=True); "
                "w = time.perf_counter() - t; "
-               "r = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss; "
-               "print(w, r / 1024, (p.stdout.strip().splitlines() or [''])[-1], sep='\\t')")
+               "u = resource.getrusage(resource.RUSAGE_CHILDREN); "
+               "print(w, u.ru_utime + u.ru_stime, u.ru_maxrss / 1024, "
+               "(p.stdout.strip().splitlines() or [''])[-1], sep='\\t')")
     out = subprocess.run([sys.executable, "-c", wrapper, *command], capture_output=True,
                          text=True, check=True).stdout.strip()
-    wall, rss, last = out.split("\t", 2)
-    return float(wall), float(rss), last
+    wall, cpu, rss, last = out.split("\t", 3)
+    return float(wall), float(cpu), float(rss), last
 
 
 def main() -> None:
@@ -64,11 +66,12 @@ def main() -> None:
                                     str(Path(folder) / "out"), "--force"])):
             runs = [_run(command) for _ in range(args.repeat)]
             wall = min(run[0] for run in runs)
-            rss = max(run[1] for run in runs)
-            print(f"{label:15s} best {wall:5.2f} s of {args.repeat} "
-                  f"({wall / TARGET_S:.2f} x the 10 s target), peak {rss:6.1f} MB "
-                  f"({rss / TARGET_MB:.2f} x the 500 MB target)")
-            print(f"{'':15s} {runs[0][2]}")
+            cpu = min(run[1] for run in runs)
+            rss = max(run[2] for run in runs)
+            print(f"{label:15s} wall {wall:5.2f} s ({wall / TARGET_S:.2f} x the 10 s target), "
+                  f"CPU {cpu:5.2f} s ({cpu / TARGET_S:.2f} x), best of {args.repeat}; "
+                  f"peak {rss:6.1f} MB ({rss / TARGET_MB:.2f} x the 500 MB target)")
+            print(f"{'':15s} {runs[0][3]}")
 
 
 if __name__ == "__main__":

@@ -191,3 +191,26 @@ def test_check_in_place_formats_json_and_sarif(tmp_path: Path, cli: Cli, write: 
     assert uris and all(u.endswith("srs.reqif") for u in uris)
     status, out, _ = cli("check", str(path), "--format", "junit")
     assert "SRS-13" in out and "<failure" in out
+
+
+def test_exported_project_checked_in_place_gives_the_yaml_findings(tmp_path: Path,
+                                                                   cli: Cli) -> None:
+    """All bundled documents (six specifications in one ReqIF file) checked where they are:
+    the same rules fire on the same requirements as on the YAML, each at its SPEC-OBJECT."""
+    root = Path(__file__).parents[2]
+    target = tmp_path / "project.reqif"
+    status, _, err = cli("export", "--reqif", str(root / "requirements"), "-o", str(target))
+    assert status == 0, err
+    yaml_result = check_sources([str(root / "requirements")])
+    reqif_result = check_sources([str(target)])
+    assert len(reqif_result.documents) == len(yaml_result.documents) >= 6
+
+    def fired(result: Any) -> list[tuple[str, str | None, str]]:
+        return sorted((f.rule, f.requirement, f.message) for f in result.findings)
+
+    assert fired(reqif_result) == fired(yaml_result)
+    lines = target.read_text(encoding="utf-8").splitlines()
+    for finding in reqif_result.findings:
+        assert finding.file.endswith("project.reqif")
+        if finding.requirement is not None and finding.position is not None:
+            assert "<SPEC-OBJECT " in lines[finding.position.line - 1]
