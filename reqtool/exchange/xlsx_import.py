@@ -146,10 +146,12 @@ def read_xlsx(path: Path, name: str, field_map: FieldMap, *, sheet: str | None =
         item: dict[str, Any] = {}
         cells: dict[str, str] = {}
         tags: list[str] = []
+        row_unit = cell(roles.get("unit"))  # a Unit column also serves Min/Max columns
         for index, label, target, unit in columns:
             value = cell(index)
             if value is None:
                 continue
+            unit = unit or (str(row_unit).strip() if row_unit is not None else None)
             converted = convert_value(target, value, unit) if target else None
             if target is None or (target == "kind" and converted not in KIND_NAMES):
                 tags.append(f"{label}: {convert_value('title', value, None)}")

@@ -140,6 +140,10 @@ def test_excel_value_unit_operator_percent_and_doors_columns(tmp_path: Path) -> 
     assert angle["max"] == "5 deg"  # a vector angle's bare value is its maximum
     assert overshoot["max"] == "10 %"  # the cell shows 10 %, not 0.1
     assert "min" not in bandwidth and "Value: 2 Hz" in bandwidth["tags"]  # '=' is no bound
+    minimum = _sheet(tmp_path / "minmax.xlsx", [["id", "kind", "Minimum", "Unit"],
+                                                ["S-1", "slew_rate", 15, "deg/s"]])
+    rows = convert_file(minimum, build_field_map())[0][0].data["requirements"]
+    assert rows[0]["min"] == "15 deg/s"  # the Unit column serves a Minimum column too
     assert any("states no bound" in note and "Sheet1!E6" in note
                for note in documents[0].notes)
 
