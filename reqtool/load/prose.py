@@ -59,9 +59,10 @@ _FIELDS: dict[str, tuple[tuple[QuantityKind, str], ...]] = {
 DEFAULT_BOUND = {"vector_angle": "max", "slew_rate": "min", "bandwidth": "min",
                  "operating_time": "min", "acceleration": "min"}
 _LOWER_IS_BETTER = frozenset({"steady_state_error", "overshoot"})
+_TIME_UNITS = frozenset({"s", "ms", "min", "h"})
 
 _NUMBER = re.compile(
-    r"(?<![\w.,/])(?P<sign>±|\+/-|\+-|[+\-−–])?\s?(?P<num>\d{1,3}(?:,\d{3})+(?:\.\d+)?|"
+    r"(?<![\w.,/^])(?P<sign>±|\+/-|\+-|[+\-−–])?\s?(?P<num>\d{1,3}(?:,\d{3})+(?:\.\d+)?|"
     r"\d+(?:[.,]\d+)?(?:[eE][+\-]?\d+)?|\.\d+)(?![\d]|[.,]\d)")
 _UNIT = re.compile(
     r"\s?(?:" + "|".join(f"(?P<u{i}>{p})" for i, (p, _) in enumerate(words.UNITS)) + r")"
@@ -214,7 +215,7 @@ def _numbers(text: str, start: int, end: int) -> list[_Token]:
             stop = unit.end()
         before = text[max(start, match.start() - 30):match.start()]
         if words.TIME_REFERENCE_BEFORE.search(before) or (
-                unit_text is not None and words.TIME_REFERENCE_AFTER.match(text, stop, end)):
+                unit_text in _TIME_UNITS and words.TIME_REFERENCE_AFTER.match(text, stop, end)):
             continue
         found.append(_Token(match.start(), stop, match["sign"] or "", match["num"], unit_text))
     for first, second in itertools.pairwise(found):
@@ -336,7 +337,9 @@ def _bound(text: str, sentence: int, number: _Token, numbers: list[_Token], i: i
         return "min", True, lead + match.start() if match else number.start, number.end
     lower, upper = _LOWER_BEFORE.search(before), _UPPER_BEFORE.search(before)
     if upper and (not lower or upper.start() <= lower.start()):
-        better = re.match(r"better\s+than", upper[0], re.I)
+        # "better than 8 Hz" and a response flat "up to 10 Hz" are lower bounds of a bandwidth
+        better = re.match(r"better\s+than|up\s+to", upper[0], re.I) and (
+            kind == "bandwidth" or upper[0].lower().startswith("better"))
         sense = "max" if not better or kind in _LOWER_IS_BETTER else "min"
         return sense, True, lead + upper.start(), number.end
     if lower:

@@ -1,0 +1,291 @@
+"""Sections 2, 3 and 6 of issue 11 through ``check_paths``: prose checked like typed values,
+text-field mismatches, language findings at their word, and the checker's own bounds."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+
+import pytest
+
+from reqtool.check.config import load_config
+from reqtool.check.runner import CheckResult, check_paths
+from reqtool.load.diagnostics import Finding
+from tests.conftest import REQUIREMENTS
+
+Write = Callable[[str, str], Path]
+
+ARIANE5_PROSE = """\
+document: Ariane 5 SRB thrust vector control, as prose
+source: Caye and Descamps (1994)
+requirements:
+  - heading: 3.2 Actuator performance
+    level: 2
+  - id: A5-P-1
+    kind: text
+    text: The TVC shall deflect the nozzle up to ±5° in any direction.
+  - id: A5-P-2
+    kind: text
+    text: >-
+      The actuator shall provide a minimum
+      vector slew rate of 15 °/s.
+  - id: A5-P-3
+    kind: text
+    text: "The actuator shall provide a bandwidth of 10 Hz."
+"""
+
+
+def check(write: Write, text: str, config: str = "") -> CheckResult:
+    path = write("doc.yaml", text)
+    settings = write("reqtool.toml", config)
+    return check_paths([path], config=load_config(settings))
+
+
+def physics(result: CheckResult) -> list[Finding]:
+    language = {"vague-term", "escape-clause", "open-ended", "combinator", "tbd", "no-shall",
+                "multiple-shall", "missing-unit", "inferred-from-text"}
+    return [f for f in result.findings if f.rule not in language]
+
+
+def test_ariane5_in_prose_gets_the_findings_of_the_typed_document(write: Write) -> None:
+    typed = check_paths([REQUIREMENTS / "ariane5.yaml"])
+    prose = check(write, ARIANE5_PROSE)
+    assert [(f.rule, f.severity) for f in physics(prose)] == [
+        (f.rule, f.severity) for f in physics(typed)]
+    for a, b in zip(physics(prose), physics(typed), strict=True):
+        assert a.data.get("frequency_hz") == b.data.get("frequency_hz")
+        assert a.data.get("design_point_hz") == pytest.approx(b.data.get("design_point_hz"))
+        assert a.data.get("max_amplitude_deg") == pytest.approx(b.data.get("max_amplitude_deg"))
+    assert prose.documents[0].design_point_hz == pytest.approx(15 / (2 * 3.141592653589793 * 5))
+    [bandwidth] = [f for f in prose.findings if f.rule == "bandwidth-without-amplitude"]
+    assert 'inferred from the text: "bandwidth of 10 Hz"' in bandwidth.message
+    assert (bandwidth.line, bandwidth.column) == (16, 41)  # the word "bandwidth"
+    assert any("ω_SR of A5-P-2 is inferred from the text" in n for n in bandwidth.notes)
+
+
+def test_inferred_from_text_lists_what_was_read_at_its_words(write: Write) -> None:
+    result = check(write, ARIANE5_PROSE)
+    info = [f for f in result.findings if f.rule == "inferred-from-text"]
+    assert [(f.requirement, f.line, f.column) for f in info] == [
+        ("A5-P-1", 8, 25), ("A5-P-2", 12, 36), ("A5-P-3", 16, 41)]
+    assert info[1].data["parameters"] == [{
+        "kind": "slew_rate", "fields": {"min": "15 deg/s"},
+        "quote": "minimum vector slew rate of 15 °/s", "text_offset": 29, "text_end": 63}]
+
+
+def test_a_prose_contradiction_is_found_and_located_at_its_value(write: Write) -> None:
+    result = check(write, """\
+        document: D
+        requirements:
+          - {id: T-1, kind: text, text: The vector angle shall be ±5°.}
+          - {id: T-2, kind: text, text: The slew rate shall be at least 15 °/s.}
+          - id: T-3
+            kind: text
+            text: >-
+              The actuator shall follow a duty cycle of
+              ±3° at 2 Hz for 10 s.
+        """)
+    [excess] = [f for f in result.findings if f.rule == "duty-cycle-exceeds-slew-rate"]
+    assert excess.data["required_slew_rate_deg_s"] == pytest.approx(2 * 3.141592653589793 * 6)
+    assert (excess.line, excess.column) == (9, 7)  # "±3°" on the folded line
+    assert "inferred from the text" in excess.message
+
+
+def test_typed_text_that_says_another_value_is_an_error(write: Write) -> None:
+    result = check(write, """\
+        document: D
+        requirements:
+          - {id: T-1, kind: vector_angle, max: 5 deg, text: The vector angle shall be ±5°.}
+          - {id: T-2, kind: slew_rate, min: 15 deg/s, text: The slew rate shall be at least 20 °/s.}
+          - {id: T-3, kind: bandwidth, min: 10 Hz, amplitude: 0.1 deg,
+             text: The bandwidth shall be at least 62.8 rad/s at 6 arcmin.}
+          - {id: T-4, kind: slew_rate, min: 20 deg/s, text: The slew rate shall be at most 20 °/s.}
+          - {id: T-5, kind: overshoot, max: 10 %, text: The overshoot shall not exceed 10 %.}
+        """, 'required = []\n[rules]\nconflicting-requirements = "off"\n')
+    mismatches = [f for f in result.findings if f.rule == "text-field-mismatch"]
+    assert [(f.requirement, f.severity.label) for f in mismatches] == [
+        ("T-2", "error"), ("T-4", "error")]
+    assert mismatches[0].message == 'the text says "at least 20 °/s" but min is 15 deg/s'
+    assert (mismatches[0].line, mismatches[0].column) == (4, 76)
+    assert "upper bound" in mismatches[1].message and "lower bound" in mismatches[1].message
+
+
+def test_bundled_documents_have_no_text_field_mismatch() -> None:
+    result = check_paths([REQUIREMENTS])
+    assert [f for f in result.findings if f.rule == "text-field-mismatch"] == []
+
+
+def test_an_inferred_field_the_text_no_longer_states(write: Write) -> None:
+    result = check(write, """\
+        document: D
+        requirements:
+          - id: T-1
+            kind: slew_rate
+            min: 15 deg/s
+            inferred: [min]
+            text: The actuator shall be qualified by test.
+        """, "required = []\n")
+    [finding] = [f for f in result.findings if f.rule == "text-field-mismatch"]
+    assert "'min' is marked as inferred" in finding.message and finding.line == 6
+
+
+def test_language_findings_are_at_their_word_in_a_block_scalar(write: Write) -> None:
+    result = check(write, """\
+        document: D
+        requirements:
+          - id: T-1
+            kind: text
+            text: |
+              The actuator shall respond fast
+              where appropriate, etc. and/or TBD.
+        """, "required = []\n")
+    found = [(f.rule, f.line, f.column, f.data["words"]) for f in result.findings]
+    assert found == [("vague-term", 6, 34, "fast"),
+                     ("escape-clause", 7, 7, "where appropriate"),
+                     ("open-ended", 7, 26, "etc."),
+                     ("combinator", 7, 31, "and/or"),
+                     ("tbd", 7, 38, "TBD")]
+
+
+def test_no_shall_and_multiple_shall(write: Write) -> None:
+    result = check(write, """\
+        document: D
+        requirements:
+          - {id: T-1, kind: text, text: The actuator will move the nozzle.}
+          - {id: T-2, kind: text, text: The actuator shall move and shall lock and must stop.}
+        """, "required = []\n")
+    assert [(f.rule, f.requirement, f.column) for f in result.findings] == [
+        ("no-shall", "T-1", 33), ("multiple-shall", "T-2", 61)]
+    assert result.findings[1].message.startswith("3 'shall' in one statement")
+
+
+def test_vocabulary_is_extended_and_rules_are_configured_in_the_project(write: Write) -> None:
+    text = """\
+        document: D
+        requirements:
+          - {id: T-1, kind: text, text: The actuator shall be nominal and adequate.}
+        """
+    base = check(write, text, "required = []\n")
+    assert [f.data["words"] for f in base.findings] == ["adequate"]
+    extended = check(write, text, 'required = []\n[vocabulary]\nvague-term = ["nominal"]\n')
+    assert [f.data["words"] for f in extended.findings] == ["nominal", "adequate"]
+    relevelled = check(write, text, 'required = []\n[rules]\nvague-term = "error"\n')
+    assert [f.severity.label for f in relevelled.findings] == ["error"]
+    off = check(write, text, 'required = []\n[rules]\nvague-term = "off"\n')
+    assert off.findings == []
+
+
+def test_an_unknown_word_list_in_the_config_is_a_located_error(write: Write) -> None:
+    from reqtool.load.diagnostics import SourceError
+
+    path = write("reqtool.toml", '[vocabulary]\nvague = ["x"]\n')
+    with pytest.raises(SourceError, match="unknown word list 'vague'") as caught:
+        load_config(path)
+    assert caught.value.position is not None and caught.value.position.line == 2
+
+
+# -- section 6: the checker's own bounds ----------------------------------------------------
+
+def test_beta_max_is_the_tightest_max_not_a_min(write: Write) -> None:
+    result = check(write, """\
+        document: D
+        requirements:
+          - {id: T-1, kind: vector_angle, max: 5 deg}
+          - {id: T-2, kind: vector_angle, min: 2 deg}
+          - {id: T-3, kind: slew_rate, min: 100 deg/s}
+          - {id: T-4, kind: duty_cycle, amplitude: 3 deg, frequency: 0.1 Hz}
+        """, "required = []\n")
+    assert result.documents[0].vector_angle_deg == 5.0
+    assert "duty-cycle-exceeds-vector-angle" not in {f.rule for f in result.findings}
+
+
+def test_beta_max_from_mins_only_is_the_highest_guaranteed(write: Write) -> None:
+    result = check(write, """\
+        document: D
+        requirements:
+          - {id: T-1, kind: vector_angle, min: 4 deg}
+          - {id: T-2, kind: vector_angle, min: 2 deg}
+        """, "required = []\n")
+    assert result.documents[0].vector_angle_deg == 4.0
+
+
+def test_slew_rate_is_the_highest_guaranteed_min(write: Write) -> None:
+    result = check(write, """\
+        document: D
+        requirements:
+          - {id: T-1, kind: vector_angle, max: 5 deg}
+          - {id: T-2, kind: slew_rate, min: 10 deg/s}
+          - {id: T-3, kind: slew_rate, max: 30 deg/s}
+        """, "required = []\n")
+    summary = result.documents[0]
+    assert (summary.slew_rate_deg_s, summary.slew_rate_requirement) == (10.0, "T-2")
+    assert summary.design_point_hz == pytest.approx(10 / (2 * 3.141592653589793 * 5))
+    only_max = check(write, """\
+        document: D
+        requirements:
+          - {id: T-1, kind: vector_angle, max: 5 deg}
+          - {id: T-3, kind: slew_rate, max: 30 deg/s}
+        """, "required = []\n")
+    assert only_max.documents[0].slew_rate_deg_s is None
+    assert only_max.documents[0].design_point_hz is None
+
+
+def test_a_suggested_amplitude_never_exceeds_beta_max(write: Write) -> None:
+    result = check(write, """\
+        document: D
+        requirements:
+          - {id: T-1, kind: vector_angle, max: 5 deg}
+          - {id: T-2, kind: slew_rate, min: 15 deg/s}
+          - {id: T-3, kind: bandwidth, min: 0.1 Hz}
+        """, "required = []\n")
+    [finding] = [f for f in result.findings if f.rule == "bandwidth-without-amplitude"]
+    text = " ".join(finding.notes)
+    assert "`amplitude: 5 deg`" in text and "23 deg" not in text
+    assert "below the design point D_P = 0.48 Hz" in text and "full β_max = ±5°" in text
+    above = check(write, """\
+        document: D
+        requirements:
+          - {id: T-1, kind: vector_angle, max: 5 deg}
+          - {id: T-2, kind: slew_rate, min: 15 deg/s}
+          - {id: T-3, kind: bandwidth, min: 10 Hz}
+        """, "required = []\n")
+    [finding] = [f for f in above.findings if f.rule == "bandwidth-without-amplitude"]
+    assert "`amplitude: 0.23 deg`" in " ".join(finding.notes)
+
+
+def test_the_tolerance_sentence_only_near_the_tolerance(write: Write) -> None:
+    def notes(amplitude: str) -> str:
+        result = check(write, f"""\
+            document: D
+            requirements:
+              - {{id: T-1, kind: vector_angle, max: 5 deg}}
+              - {{id: T-2, kind: slew_rate, min: 15 deg/s}}
+              - {{id: T-3, kind: bandwidth, min: 8 Hz, amplitude: {amplitude}}}
+            """, "required = []\n")
+        [finding] = [f for f in result.findings if f.rule == "bandwidth-exceeds-slew-rate"]
+        return " ".join(finding.notes)
+
+    assert "5 % tolerance" in notes("0.3 deg")  # 0.53 % above: a warning
+    assert "5 % tolerance" in notes("0.31 deg")  # 3.9 % above
+    assert "5 % tolerance" not in notes("0.75 deg")  # 2.5x
+
+
+def test_a_wrong_unit_on_a_margin_is_one_finding(write: Write) -> None:
+    result = check(write, """\
+        document: D
+        requirements:
+          - {id: T-1, kind: stability_margin, phase_margin: 45 dB}
+        """, 'required = ["stability_margin"]\n')
+    assert [f.rule for f in result.findings] == ["unit-mismatch"]
+
+
+def test_a_misspelt_bound_is_one_finding(write: Write) -> None:
+    result = check(write, """\
+        document: D
+        requirements:
+          - {id: T-1, kind: overshoot, maximum: 10 %}
+          - {id: T-2, kind: vector_angle, maximum: 5 deg}
+        """, "required = []\n")
+    assert [(f.rule, f.message) for f in result.findings] == [
+        ("unknown-field", "unknown field 'maximum'; did you mean 'max'?"),
+        ("unknown-field", "unknown field 'maximum'; did you mean 'max'?")]
