@@ -27,6 +27,16 @@ def _cell(value: Any) -> Any:
     return value
 
 
+def _column(index: int) -> str:
+    """The spreadsheet letters of a 0-based column index: 0 -> A, 27 -> AB."""
+    letters = ""
+    index += 1
+    while index:
+        index, rest = divmod(index - 1, 26)
+        letters = chr(ord("A") + rest) + letters
+    return letters
+
+
 def read_xlsx(path: Path, name: str, field_map: FieldMap, *, sheet: str | None = None,
               title: str | None = None) -> ImportedDocument:
     """One document from the rows of one worksheet."""
@@ -64,31 +74,42 @@ def read_xlsx(path: Path, name: str, field_map: FieldMap, *, sheet: str | None =
         raise SourceError(name, f"{sheet_name}!row {header_row}: no column maps to 'id'; "
                           "name one 'id' or map it, e.g. --map 'Req ID=id'")
     notes: list[str] = []
-    taken: set[str] = set()
+    taken: dict[str, str] = {}
     for _, label, target, _ in columns:
-        if target is None or target in taken:
+        if target is None:
             notes.append(f"{name}: column '{label}' has no reqtool field; each value is kept "
                          f"as the tag '{label}: ...'")
-        elif target is not None:
-            taken.add(target)
+        elif target not in taken:
+            taken[target] = label
     requirements = []
     for number, row in numbered[1:]:
         item: dict[str, Any] = {}
         tags: list[str] = []
+        source: dict[str, tuple[int, str]] = {}
         for index, label, target, unit in columns:
             value = row[index] if index < len(row) else None
             if value is None:
                 continue
-            if target is None or target in item:
+            if target is not None and target in source:
+                # never a silent mix: 'Minimum [deg/s]' and 'Minimum [Hz]' both give 'min'
+                first_index, first_label = source[target]
+                raise SourceError(
+                    name, f"{sheet_name}!{_column(first_index)}{number} and "
+                    f"{_column(index)}{number}: columns '{first_label}' and '{label}' both "
+                    f"give '{target}' of this row; keep one value, or map one column to "
+                    f"another field (--map '{label}=<field>')")
+            if target is None:
                 tags.append(f"{label}: {convert_value('title', value, None)}")
             else:
+                source[target] = (index, label)
                 item[target] = convert_value(target, value, unit)
         if tags:
             existing = item.get("tags")
             item["tags"] = [*(existing if isinstance(existing, list) else []), *tags]
         if "id" not in item:
-            notes.append(f"{name}: {sheet_name}!row {number}: no id; the row is imported "
-                         "without one and reported by the check")
+            notes.append(f"{name}: {sheet_name}!row {number}: the row has no id (its id "
+                         "cell is empty); it is imported without one and the check reports "
+                         "it as missing-field 'id'")
         requirements.append(item)
     data = {"document": title or Path(name).stem, "source": f"{Path(name).name}, worksheet "
             f"'{sheet_name}'", "requirements": requirements}

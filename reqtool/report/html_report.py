@@ -8,7 +8,12 @@ from collections import Counter
 from reqtool.load.quantities import format_number
 from reqtool.report.campaign_plots import campaign_svgs
 from reqtool.report.envelope_plot import envelope_svg
-from reqtool.report.report_data import ReportData, requirement_values, unit_of
+from reqtool.report.report_data import (
+    ReportData,
+    document_outlines,
+    requirement_values,
+    unit_of,
+)
 from reqtool.verify.runner import VERDICTS
 
 
@@ -31,6 +36,7 @@ def render_html(data: ReportData, title: str = "reqtool project") -> str:
         campaign_plots={key: campaign_svgs(record)
                         for key, record in data.result.campaigns.items()},
         unit=unit_of,
+        outlines=document_outlines(data.result),
         fmt=lambda value: format_number(float(value), 4),
         values=lambda v: requirement_values(v.entry.requirement if v.entry else None),
     )

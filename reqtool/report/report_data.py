@@ -12,6 +12,7 @@ from typing import Any
 
 from reqtool import __version__
 from reqtool.load.diagnostics import Finding
+from reqtool.load.documents import Entry
 from reqtool.load.quantities import format_number
 from reqtool.trace.matrix import TraceabilityMatrix, build_matrix
 from reqtool.verify.criteria import result_kind
@@ -52,7 +53,49 @@ def report_timestamp(inputs: list[Path]) -> str:
 
 
 _COMMON_FIELDS = {"id", "kind", "title", "text", "rationale", "source", "derived_from",
-                  "verified_by", "status", "tags"}
+                  "verified_by", "status", "tags", "inferred"}
+
+
+@dataclass(slots=True)
+class OutlineLine:
+    """One line of a document's outline: a heading, or a requirement under its heading."""
+
+    depth: int  # 1 for a top-level heading or a requirement before any heading
+    heading: str | None = None
+    requirement: str | None = None
+    title: str | None = None
+    anchor: int | None = None  # number of the requirement's section in the report
+
+
+def document_outlines(result: VerificationResult) -> list[tuple[str, list[OutlineLine]]]:
+    """The outline (headings and the requirements under them, in document order) of every
+    document that has headings."""
+    anchors: dict[str, int] = {}
+    for number, verdict in enumerate(result.verdicts, start=1):
+        anchors.setdefault(verdict.id, number)
+    outlines = []
+    for doc in result.check.loaded:
+        if not doc.headings:
+            continue
+        depth_of = {h.index: len(h.path()) for h in doc.headings}
+        items: list[tuple[int, OutlineLine]] = [
+            (h.index, OutlineLine(depth_of[h.index], heading=h.title)) for h in doc.headings]
+        for declared in doc.ids:
+            above = [h for h in doc.headings if h.index < declared.index]
+            depth = depth_of[above[-1].index] + 1 if above else 1
+            items.append((declared.index, OutlineLine(depth, requirement=declared.id,
+                                                      title=declared.title,
+                                                      anchor=anchors.get(declared.id))))
+        items.sort(key=lambda pair: pair[0])
+        outlines.append((doc.title or doc.file, [line for _, line in items]))
+    return outlines
+
+
+def section_path(entry: Entry | None) -> str:
+    """The headings a requirement belongs to: '3 Actuation › 3.2 Actuator performance'."""
+    if entry is None or entry.section is None:
+        return ""
+    return " › ".join(h.title for h in entry.section.path())
 
 
 def requirement_values(requirement: object) -> str:

@@ -10,7 +10,7 @@ from datetime import datetime
 from typing import Any
 
 from reqtool.load.quantities import Quantity
-from reqtool.report.report_data import ReportData, requirement_values, unit_of
+from reqtool.report.report_data import ReportData, requirement_values, section_path, unit_of
 
 VERDICT_FILLS = {"verified": "DAFBE1", "failed": "FFEBE9", "suspect": "FFF8C5",
                  "not verified": "EAEEF2"}
@@ -69,10 +69,11 @@ def render_xlsx(data: ReportData) -> bytes:
     result, matrix = data.result, data.matrix
     sheet("Requirements",
           ["id", "document", "file", "kind", "title", "text", "values (with units)",
-           "derived from", "verdict", "why not verified / suspect"],
+           "derived from", "verdict", "why not verified / suspect", "section"],
           [[v.id, v.document, v.file, v.kind, v.title, v.text,
             requirement_values(v.entry.requirement if v.entry else None),
-            ", ".join(v.parents), v.verdict, "; ".join([*v.problems, *v.suspect_reasons])]
+            ", ".join(v.parents), v.verdict, "; ".join([*v.problems, *v.suspect_reasons]),
+            section_path(v.entry)]
            for v in result.verdicts], fill_column=8)
     sheet("Documents",
           ["file", "document", "requirements", "β_max [deg]", "ω_SR [deg/s]", "D_P [Hz]"],

@@ -134,3 +134,31 @@ def test_xlsx_values_without_units_are_reported_by_the_check(tmp_path: Path, cli
     status, out, err = cli("import", str(source), "-o", str(tmp_path / "o"))
     assert status == 0, err
     assert "unit-mismatch" in out and "has no unit" in out
+
+
+def test_two_columns_giving_one_field_of_a_row_is_an_error_naming_both(
+        tmp_path: Path, cli: Cli) -> None:
+    rows = [["id", "kind", "Minimum [deg/s]", "Minimum [Hz]"],
+            ["B-1", "slew_rate", 15, None],
+            ["B-2", "bandwidth", 2, 10]]
+    source = _workbook(tmp_path / "spec.xlsx", rows)
+    status, _, err = cli("import", str(source), "-o", str(tmp_path / "out"))
+    assert status == 2, err
+    assert "Spec!C3 and D3" in err
+    assert "'Minimum [deg/s]' and 'Minimum [Hz]' both give 'min'" in err
+    assert not (tmp_path / "out").exists()
+    rows[2][2] = None  # one value per row: each column fills 'min' of its own rows
+    source = _workbook(tmp_path / "spec.xlsx", rows)
+    status, _, err = cli("import", str(source), "-o", str(tmp_path / "out"))
+    assert status in (0, 1), err
+    one, two = read_yaml(tmp_path / "out" / "spec.yaml").data["requirements"]
+    assert one["min"] == "15 deg/s" and two["min"] == "10 Hz"
+
+
+def test_a_row_without_an_id_is_reported_as_such(tmp_path: Path, cli: Cli) -> None:
+    source = _workbook(tmp_path / "spec.xlsx", [["id", "kind", "max"],
+                                                ["Y-1", "vector_angle", "5 deg"],
+                                                [None, "vector_angle", "4 deg"]])
+    status, out, err = cli("import", str(source), "-o", str(tmp_path / "o"))
+    assert status == 1 and "Spec!row 3: the row has no id" in err
+    assert "missing field 'id'" in out

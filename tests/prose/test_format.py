@@ -165,3 +165,33 @@ def test_reqif_export_nests_requirements_under_their_headings(write: Write, cli:
 
 def test_heading_model_defaults_to_level_one() -> None:
     assert Heading(heading="1 Scope").level == 1
+
+
+def test_html_report_shows_the_outline_and_excel_the_section(write: Write) -> None:
+    import io
+    import re
+
+    import openpyxl
+
+    from reqtool.report.html_report import render_html
+    from reqtool.report.report_data import build_report
+    from reqtool.report.xlsx_report import render_xlsx
+    from reqtool.verify.runner import verify_project
+
+    path = write("o.yaml", OUTLINED)
+    write("reqtool.toml", "required = []\n")
+    data = build_report(verify_project([path], plots=False))
+    html = render_html(data)
+    outline = html.split('<h2 id="outline">', 1)[1].split("<h2", 1)[0]
+    lines = re.findall(r'<li style="margin-left: ([\d.]+)rem">(.*?)</li>', outline)
+    shown = [(float(margin), re.sub(r"<[^>]+>", "", body).strip()) for margin, body in lines]
+    assert shown == [(0.0, "3 Actuation system"), (1.5, "T-1"),
+                     (1.5, "3.2 Actuator performance"), (3.0, "T-2"),
+                     (3.0, "3.2.1 Frequency response"), (4.5, "T-3"),
+                     (0.0, "4 Verification"), (1.5, "T-4")]
+    assert 'href="#req-1">T-1</a>' in outline
+    sheet = openpyxl.load_workbook(io.BytesIO(render_xlsx(data)))["Requirements"]
+    rows = list(sheet.iter_rows(values_only=True))
+    column = rows[0].index("section")
+    assert {r[0]: r[column] for r in rows[1:]}["T-3"] == (
+        "3 Actuation system › 3.2 Actuator performance › 3.2.1 Frequency response")
