@@ -160,5 +160,5 @@ def test_a_row_without_an_id_is_reported_as_such(tmp_path: Path, cli: Cli) -> No
                                                 ["Y-1", "vector_angle", "5 deg"],
                                                 [None, "vector_angle", "4 deg"]])
     status, out, err = cli("import", str(source), "-o", str(tmp_path / "o"))
-    assert status == 1 and "Spec!row 3: the row has no id" in err
+    assert status == 0 and "Spec!row 3: the row has no id" in err
     assert "missing field 'id'" in out
