@@ -79,6 +79,8 @@ _RANGE_JOIN = re.compile(r"^\s*(?:and|to|through|-|–|—|\.\.\.?|…)\s*$", re
 _RANGE_START = re.compile(r"(?:between|from|range\s+of|in\s+the\s+range)\s*$", re.I)
 _MINIMUM_NAME = re.compile(r"\b(?:minimum|min\.)\s+(?:\w+\s+){0,2}$", re.I)
 _PHASE_NEAR = re.compile(r"phase", re.I)
+_FACTOR_BEFORE = re.compile(r"(?:multiplied\s+by|divided\s+by|factor\s+of|times|ratio\s+of|"
+                            r"×|\bx)\s*$", re.I)
 
 
 @dataclass(frozen=True, slots=True)
@@ -281,8 +283,10 @@ def _bare(text: str, sentence: int, numbers: list[_Token], i: int,
         return
     name = candidates[0]
     gap = text[name.end:number.start] if name.end <= number.start else ""
-    if len(gap.split()) > 10:
+    if len(gap.split()) > 10 or _FACTOR_BEFORE.search(before):
         return
+    if any(n.unit_text is not None and name.end <= n.start < number.start for n in numbers):
+        return  # the parameter has its value already: "±3°, ... multiplied by 4.3"
     reading.bare_numbers.append(BareNumber(name.kind or "", number.start, number.end))
 
 

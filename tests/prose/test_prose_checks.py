@@ -289,3 +289,11 @@ def test_a_misspelt_bound_is_one_finding(write: Write) -> None:
     assert [(f.rule, f.message) for f in result.findings] == [
         ("unknown-field", "unknown field 'maximum'; did you mean 'max'?"),
         ("unknown-field", "unknown field 'maximum'; did you mean 'max'?")]
+
+
+def test_the_bundled_documents_raise_no_language_finding() -> None:
+    """Their texts are written well (a factor "multiplied by 4.3" is not a missing unit)."""
+    language = {"vague-term", "escape-clause", "open-ended", "combinator", "tbd", "no-shall",
+                "multiple-shall", "missing-unit"}
+    result = check_paths([REQUIREMENTS])
+    assert [f.message for f in result.findings if f.rule in language] == []

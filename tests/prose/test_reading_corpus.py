@@ -209,6 +209,8 @@ def test_a_number_without_its_unit_is_reported_but_counts_and_references_are_not
     assert [(b.kind, b.start) for b in bare] == [("slew_rate", 32)]
     for text in ("The duty cycle shall be repeated 3 times.", "The slew rate of Table 1 applies.",
                  "The acceleration shall be at least 8.7 rad/s^2.",
+                 "The nozzle deflection shall be limited to ±3° for the wind multiplied by 4.3.",
+                 "The slew rate shall include a margin factor of 1.5.",
                  "The bandwidth shall be measured on 2 actuators."):
         assert read_prose(text).bare_numbers == [], text
 
