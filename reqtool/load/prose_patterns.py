@@ -24,12 +24,12 @@ PARAMETER_NAMES: tuple[tuple[str, str, str | None], ...] = (
      r"(?:nozzle|angular)\s+deflections?|angular\s+(?:travel|range)|β_?\{?max\}?|"
      r"beta_?max|deflect(?:s|ion|ions|ed)?\b", "vector_angle", None),
     (r"(?:closed[\s-]*loop\s+|small[\s-]*signal\s+|actuator\s+)?band[\s-]?width|"
-     r"frequency\s+response|B_?\{?w\}?(?![\w])", "bandwidth", None),
+     r"frequency\s+response|(?-i:\bB_?\{?w\}?)(?![\w])", "bandwidth", None),
     (r"duty[\s-]*cycles?", "duty_cycle", None),
     (r"operat(?:ing|ional|ion)\s+(?:time|life|duration|period)|mission\s+(?:time|duration)|"
-     r"T_?\{?op\}?(?![\w])|operate\s+(?:continuously\s+)?for", "operating_time", None),
+     r"(?-i:\bT_?\{?op\}?)(?![\w])|operate\s+(?:continuously\s+)?for", "operating_time", None),
     (r"steady[\s-]*state\s+(?:position(?:ing)?\s+)?(?:error|accuracy)|static\s+"
-     r"(?:position(?:ing)?\s+)?(?:error|accuracy)|position(?:ing)?\s+accuracy|SSE\b",
+     r"(?:position(?:ing)?\s+)?(?:error|accuracy)|position(?:ing)?\s+accuracy|(?-i:\bSSE\b)",
      "steady_state_error", None),
     (r"(?:percent(?:age)?\s+)?overshoots?", "overshoot", None),
     (r"gain\s+margins?", "stability_margin", "gain_margin"),

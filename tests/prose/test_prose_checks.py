@@ -63,6 +63,42 @@ def test_ariane5_in_prose_gets_the_findings_of_the_typed_document(write: Write) 
     assert any("ω_SR of A5-P-2 is inferred from the text" in n for n in bandwidth.notes)
 
 
+# Table 1 of the paper, each system's requirements as one paragraph of prose each
+TABLE_1_PROSE = {
+    "castor120.yaml": [
+        "The TVC shall have a vector angle capability of ±5°.",
+        "The actuator shall provide a minimum vector slew rate of 20°/s.",
+        "The actuator shall provide a minimum bandwidth of 3Hz."],
+    "vega_z23.yaml": [
+        "The nozzle shall be deflected up to ±5.4° in any direction.",
+        "The vector slew rate shall be at least 15 deg/s.",
+        "The bandwidth shall be 8 Hz at an oscillation amplitude of 0.3°."],
+    "h2.yaml": [
+        "The vector angle shall be ±5°.",
+        "The actuator shall provide a slew rate of 9.42 °/s."],
+    "m3s2.yaml": [
+        "The TVC shall have a vector angle capability of ±3°.",
+        "The actuator shall reach a maximum angular velocity of 13°/s.",
+        "The actuator shall perform a duty cycle of ±1.5° at 1.5 Hz for 40 s."],
+}
+
+
+@pytest.mark.parametrize("name", sorted(TABLE_1_PROSE))
+def test_table_1_in_prose_gets_the_physics_of_the_typed_documents(name: str,
+                                                                   write: Write) -> None:
+    body = "".join(f"  - id: P-{i}\n    kind: text\n    text: \"{text}\"\n"
+                   for i, text in enumerate(TABLE_1_PROSE[name], start=1))
+    prose = check(write, f"document: {name} in prose\nrequirements:\n{body}")
+    typed = check_paths([REQUIREMENTS / name])
+    assert [(f.rule, f.severity) for f in physics(prose)] == [
+        (f.rule, f.severity) for f in physics(typed)]
+    for a, b in zip(physics(prose), physics(typed), strict=True):
+        for key in ("design_point_hz", "required_slew_rate_deg_s", "max_amplitude_deg"):
+            assert a.data.get(key) == pytest.approx(b.data.get(key)), (a.rule, key)
+    assert prose.documents[0].design_point_hz == pytest.approx(
+        typed.documents[0].design_point_hz)
+
+
 def test_inferred_from_text_lists_what_was_read_at_its_words(write: Write) -> None:
     result = check(write, ARIANE5_PROSE)
     info = [f for f in result.findings if f.rule == "inferred-from-text"]

@@ -157,6 +157,8 @@ NOT_READ: list[str] = [
     "The actuator shall be powered by a 28 V bus.",
     "The nozzle shall be inspected every 10 flights.",
     "The actuator shall comply with ECSS-E-ST-60-30C.",
+    "The top of the nozzle shall be inspected within 5 s.",
+    "The actuator shall deflect in either axis in less than 0.5 s.",
 ]
 
 
