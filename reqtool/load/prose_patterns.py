@@ -17,12 +17,13 @@ PARAMETER_NAMES: tuple[tuple[str, str, str | None], ...] = (
      r"\s+rates?|slew(?:ing)?[\s-]+rates?|slew\s+velocit(?:y|ies)", "slew_rate", None),
     (r"(?:deflection|gimbal(?:ling)?|vector(?:ing)?|nozzle)\s+(?:angular\s+)?(?:rates?|velocit"
      r"(?:y|ies)|speeds?)|rates?\s+of\s+deflection|angular\s+(?:velocit(?:y|ies)|rates?|"
-     r"speeds?)|ω_?\{?SR\}?|slew(?:s|ing)?\b", "slew_rate", None),
+     r"speeds?)|rate\s+capability|no[\s-]*load\s+(?:slew\s+)?rate|ω_?\{?SR\}?|"
+     r"slew(?:s|ing)?\b", "slew_rate", None),
     (r"(?:angular\s+)?accelerations?", "acceleration", None),
     (r"(?:omni[\s-]*axis\s+)?(?:thrust\s+)?vector(?:ing)?\s+angles?(?:\s+(?:capability|"
      r"deflection|range))?|(?:nozzle\s+)?deflection\s+angles?|gimbal(?:ling)?\s+angles?|"
      r"(?:nozzle|angular)\s+deflections?|angular\s+(?:travel|range)|β_?\{?max\}?|"
-     r"beta_?max|deflect(?:s|ion|ions|ed)?\b", "vector_angle", None),
+     r"beta_?max|deflect(?:s|ion|ions|ed)?\b|gimbal(?:s|led|ling)?\b", "vector_angle", None),
     (r"(?:closed[\s-]*loop\s+|small[\s-]*signal\s+|actuator\s+)?band[\s-]?width|"
      r"frequency\s+response|(?-i:\bB_?\{?w\}?)(?![\w])", "bandwidth", None),
     (r"duty[\s-]*cycles?", "duty_cycle", None),

@@ -136,6 +136,17 @@ READ: list[tuple[str, list[tuple[str, Fields]]]] = [
      [("slew_rate", {"min": "13 deg/s"})]),
     ("ω_SR shall be at least 9.42 °/s.", [("slew_rate", {"min": "9.42 deg/s"})]),
     ("β_max shall be ±5°.", [("vector_angle", {"max": "5 deg"})]),
+    # -- styles of actuator data sheets and procurement specifications
+    ("The TVC system shall be capable of gimballing the nozzle ±6 degrees in pitch and yaw.",
+     [("vector_angle", {"max": "6 deg"})]),
+    ("Maximum gimbal angle: ±8.5°", [("vector_angle", {"max": "8.5 deg"})]),
+    ("Frequency response: -3 dB at 5 Hz minimum for a ±0.5° input.",
+     [("bandwidth", {"criterion": "gain_3db", "min": "5 Hz", "amplitude": "0.5 deg"})]),
+    ("Position accuracy: ±0.05°", [("steady_state_error", {"max": "0.05 deg"})]),
+    ("Rate capability shall be 25 deg/s.", [("slew_rate", {"min": "25 deg/s"})]),
+    ("The actuator shall provide a no-load rate of 30 °/s.", [("slew_rate", {"min": "30 deg/s"})]),
+    ("The thrust vector control shall provide ±5 degrees of deflection.",
+     [("vector_angle", {"max": "5 deg"})]),
 ]
 
 NOT_READ: list[str] = [
@@ -159,6 +170,9 @@ NOT_READ: list[str] = [
     "The actuator shall comply with ECSS-E-ST-60-30C.",
     "The top of the nozzle shall be inspected within 5 s.",
     "The actuator shall deflect in either axis in less than 0.5 s.",
+    "The actuator shall have a stroke of ±50 mm.",
+    "The null offset shall be less than 0.1°.",
+    "The gimbal bearing shall withstand a load of 500 kN.",
 ]
 
 
