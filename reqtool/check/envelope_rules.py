@@ -8,10 +8,15 @@ one working envelope.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from typing import Any
 
 from reqtool.check.config import CheckConfig
+from reqtool.check.envelope_summary import (
+    PARAMETER_NAMES,
+    BandwidthPoint,
+    DocumentSummary,
+    DutyPointSummary,
+)
 from reqtool.check.language_rules import check_language
 from reqtool.check.prose_checks import field_mismatches, inferred_entries
 from reqtool.check.rules import RULES
@@ -26,52 +31,9 @@ from reqtool.load.model import (
     TextRequirement,
     VectorAngle,
 )
+from reqtool.load.prose import read_prose
 from reqtool.load.quantities import Quantity, floor_to_digits, format_number
 from reqtool.physics import envelope as eq
-
-PARAMETER_NAMES = {
-    "vector_angle": "vector angle β_max", "slew_rate": "slew rate ω_SR",
-    "bandwidth": "bandwidth B_w", "duty_cycle": "duty cycle D",
-    "operating_time": "operating time T_op", "steady_state_error": "steady-state error SSE",
-    "overshoot": "overshoot PO", "stability_margin": "stability margin",
-    "acceleration": "acceleration", "joint_torque": "flexible joint torque",
-    "geometry": "geometrical assembly", "controllability": "controllability",
-}
-
-
-@dataclass(slots=True)
-class BandwidthPoint:
-    requirement: str
-    frequency_hz: float
-    amplitude_deg: float | None
-    max_amplitude_deg: float | None
-    required_slew_rate_deg_s: float | None
-
-
-@dataclass(slots=True)
-class DutyPointSummary:
-    requirement: str
-    amplitude_deg: float
-    frequency_hz: float
-    duration_s: float | None
-    required_slew_rate_deg_s: float
-
-
-@dataclass(slots=True)
-class DocumentSummary:
-    """What a document says about its working envelope, for machine output and plots."""
-
-    file: str
-    document: str | None
-    requirements: int
-    vector_angle_deg: float | None = None
-    vector_angle_requirement: str | None = None
-    slew_rate_deg_s: float | None = None
-    slew_rate_requirement: str | None = None
-    design_point_hz: float | None = None
-    bandwidths: list[BandwidthPoint] = field(default_factory=list)
-    duty_points: list[DutyPointSummary] = field(default_factory=list)
-    envelope: list[tuple[float, float]] = field(default_factory=list)
 
 
 def _written(quantity: Quantity) -> str:
@@ -357,6 +319,12 @@ class _DocumentCheck:
         present: set[str] = {e.requirement.kind for e in self.entries}
         # a requirement that failed validation is reported already: its kind is present
         present |= {d.kind for d in self.doc.ids if d.kind}
+        # a parameter stated in prose but unusable (no unit, incomplete) is reported already
+        for entry in self.doc.entries:
+            if isinstance(entry.requirement, TextRequirement):
+                reading = read_prose(entry.requirement.text)
+                present |= {p.kind for p in reading.parameters}
+                present |= {b.kind for b in reading.bare_numbers}
         missing = [k for k in self.config.required if k not in present]
         if missing and self.doc.entries:
             names = ", ".join(PARAMETER_NAMES.get(k, k) for k in missing)

@@ -10,7 +10,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from reqtool.check.config import CheckConfig, find_config, load_config
-from reqtool.check.envelope_rules import DocumentSummary, check_document
+from reqtool.check.envelope_rules import check_document
+from reqtool.check.envelope_summary import DocumentSummary
 from reqtool.check.project_rules import check_project
 from reqtool.load.diagnostics import Finding, Severity, SourceError
 from reqtool.load.documents import LoadedDocument, load_document

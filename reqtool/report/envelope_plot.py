@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
-from reqtool.check.envelope_rules import DocumentSummary
+from reqtool.check.envelope_summary import DocumentSummary
 from reqtool.physics import envelope as eq
 
 

@@ -333,3 +333,13 @@ def test_the_bundled_documents_raise_no_language_finding() -> None:
                 "multiple-shall", "missing-unit"}
     result = check_paths([REQUIREMENTS])
     assert [f.message for f in result.findings if f.rule in language] == []
+
+
+def test_a_parameter_without_its_unit_is_one_finding(write: Write) -> None:
+    result = check(write, """\
+        document: D
+        requirements:
+          - {id: T-1, kind: vector_angle, max: 5 deg}
+          - {id: T-2, kind: text, text: The slew rate shall be at least 15.}
+        """, 'required = ["vector_angle", "slew_rate"]\n')
+    assert [f.rule for f in result.findings] == ["missing-unit"]

@@ -6,7 +6,7 @@ import json
 from typing import Any
 
 from reqtool import __version__
-from reqtool.check.envelope_rules import DocumentSummary
+from reqtool.check.envelope_summary import DocumentSummary
 from reqtool.check.runner import CheckResult
 from reqtool.load.diagnostics import Finding, Severity
 
