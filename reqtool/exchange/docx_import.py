@@ -107,15 +107,9 @@ class _WordReader:
                               "or 'text' (header: " + ", ".join(rows[0]) + "); not read as "
                               "requirements")
             return
-        seen: dict[str, str] = {}
-        for _, label, target, _ in columns:
-            if target is not None and target in seen and seen[target] != label:
-                raise SourceError(self.name, f"table {number}: columns '{seen[target]}' and "
-                                  f"'{label}' both map to '{target}'; rename or --map one")
-            if target is not None:
-                seen.setdefault(target, label)
         for row_number, row in enumerate(rows[1:], start=2):
             item: dict[str, Any] = {}
+            given: dict[str, str] = {}
             tags: list[str] = []
             for index, label, target, unit in columns:
                 value = row[index] if index < len(row) else ""
@@ -123,7 +117,13 @@ class _WordReader:
                     continue
                 if target is None:
                     tags.append(f"{label}: {value}")
-                elif target not in item:
+                elif target in given:
+                    raise SourceError(self.name, f"table {number} row {row_number}: columns "
+                                      f"'{given[target]}' and '{label}' both give '{target}' "
+                                      "of this row; keep one value, or map one column to "
+                                      f"another field (--map '{label}=<field>')")
+                else:
+                    given[target] = label
                     item[target] = convert_value(target, value, unit)
             if not any(item.values()):
                 continue

@@ -3,11 +3,12 @@
 The first non-empty row is the header; its names map to fields through ``field_mapping``
 (``--map 'Req ID=id'``, DOORS's ``Object Heading``, ``Object Text``, ``Absolute Number``).
 A column that maps to no field is kept, per row, as the tag ``'<header>: <value>'`` and
-reported once; two columns on one field are an error. ``Value`` + ``Unit`` (+ an operator
-or bound column, ``>=``/``max``) combine into ``min``/``max``. Cells are read as displayed:
-a percent-formatted 0.1 is ``10 %``. A DOORS row with a heading and no text is a heading.
-The workbook is a zip of XML parts: it is checked
-like a ``.reqifz`` (size, inflation, member names, no DTD) before openpyxl opens it.
+reported once; two columns that give one field a value in the same row are an error
+naming both cells (columns per unit, one filled a row, are fine). ``Value`` + ``Unit``
+(+ an operator or bound column, ``>=``/``max``) combine into ``min``/``max``. Cells are
+read as displayed: a percent-formatted 0.1 is ``10 %``. A DOORS row with a heading and no
+text is a heading. The workbook is a zip of XML parts: it is checked like a ``.reqifz``
+(size, inflation, member names, no DTD) before openpyxl opens it.
 """
 
 from __future__ import annotations
@@ -125,13 +126,7 @@ def read_xlsx(path: Path, name: str, field_map: FieldMap, *, sheet: str | None =
         if target is None:
             notes.append(f"{name}: column '{label}' has no reqtool field; each value is kept "
                          f"as the tag '{label}: ...'")
-        elif target in taken:
-            first_index, first = taken[target]
-            raise SourceError(name, f"{where_header}: columns '{first}' "
-                              f"({get_column_letter(first_index + 1)}) and '{label}' "
-                              f"({get_column_letter(index + 1)}) both map to '{target}'; "
-                              "remove one or map it elsewhere with --map 'NAME=field'")
-        else:
+        elif target not in taken:
             taken[target] = (index, str(label))
     requirements: list[dict[str, Any]] = []
     locations: list[SourceLocation | None] = []
@@ -145,17 +140,27 @@ def read_xlsx(path: Path, name: str, field_map: FieldMap, *, sheet: str | None =
 
         item: dict[str, Any] = {}
         cells: dict[str, str] = {}
+        source: dict[str, tuple[int, str]] = {}
         tags: list[str] = []
         row_unit = cell(roles.get("unit"))  # a Unit column also serves Min/Max columns
         for index, label, target, unit in columns:
             value = cell(index)
             if value is None:
                 continue
+            if target is not None and target in source:
+                # never a silent mix: 'Minimum [deg/s]' and 'Minimum [Hz]' both give 'min'
+                first_index, first_label = source[target]
+                raise SourceError(
+                    name, f"{at(first_index)} and {get_column_letter(index + 1)}{number}: "
+                    f"columns '{first_label}' and '{label}' both give '{target}' of this row; "
+                    f"keep one value, or map one column to another field "
+                    f"(--map '{label}=<field>')")
             unit = unit or (str(row_unit).strip() if row_unit is not None else None)
             converted = convert_value(target, value, unit) if target else None
             if target is None or (target == "kind" and converted not in KIND_NAMES):
                 tags.append(f"{label}: {convert_value('title', value, None)}")
             else:
+                source[target] = (index, label)
                 item[target] = converted
                 cells[target] = at(index)
         heading = _heading_row(item, cell(roles.get("level")))
@@ -180,8 +185,9 @@ def read_xlsx(path: Path, name: str, field_map: FieldMap, *, sheet: str | None =
             existing = item.get("tags")
             item["tags"] = [*(existing if isinstance(existing, list) else []), *tags]
         if "id" not in item:
-            notes.append(f"{name}: {at(id_column)}: row {number} has no id; it is imported "
-                         "without one and reported by the check")
+            notes.append(f"{name}: {sheet_name}!row {number}: the row has no id (its id "
+                         f"cell {at(id_column)} is empty); it is imported without one and the "
+                         "check reports it as missing-field 'id'")
         if "kind" not in item and item.get("text"):
             item["kind"] = TEXT_KIND
         requirements.append(item)

@@ -106,7 +106,7 @@ def test_word_table_with_two_columns_on_one_field_is_an_error(tmp_path: Path, cl
                                                     "Minimum [Hz]"], ["A", "1", "2"]])
     status, _, err = cli("check", str(source))
     assert status == 2
-    assert "'Minimum [deg/s]' and 'Minimum [Hz]' both map to 'min'" in err
+    assert "table 1 row 2: columns 'Minimum [deg/s]' and 'Minimum [Hz]' both give 'min'" in err
 
 
 def _sheet(path: Path, rows: list[list[Any]], formats: dict[str, str] | None = None) -> Path:
@@ -151,16 +151,16 @@ def test_excel_value_unit_operator_percent_and_doors_columns(tmp_path: Path) -> 
 def test_excel_two_columns_on_one_field_and_rows_without_id(tmp_path: Path, cli: Cli
                                                            ) -> None:
     both = _sheet(tmp_path / "both.xlsx", [["id", "kind", "Minimum [deg/s]", "Minimum [Hz]"],
-                                          ["B-1", "bandwidth", None, 2]])
+                                          ["B-1", "bandwidth", 1, 2]])
     status, _, err = cli("import", str(both), "-o", str(tmp_path / "o"))
-    assert status == 2 and "'Minimum [deg/s]' (C) and 'Minimum [Hz]' (D) both map to " \
-        "'min'" in err
+    assert status == 2 and "Sheet1!C2 and D2: columns 'Minimum [deg/s]' and 'Minimum [Hz]' " \
+        "both give 'min'" in err
     assert not (tmp_path / "o").exists()
     rows = _sheet(tmp_path / "rows.xlsx", [["id", "kind", "max"], ["V-1", "vector_angle", 5],
                                           [None, "vector_angle", "5 deg"]])
     status, out, err = cli("check", str(rows))
     assert status == 1
-    assert "Sheet1!A3: row 3 has no id" not in out  # a note of the import, on stderr
+    assert "the row has no id" not in out  # a note of the import, on stderr
     result = check_sources([str(rows)])
     where = {f.rule: f.location for f in result.findings}
     assert where["unit-mismatch"].endswith("rows.xlsx:Sheet1!C2")  # the cell of 'max'
