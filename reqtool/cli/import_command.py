@@ -50,7 +50,7 @@ def run(args: argparse.Namespace) -> int:
 
     config = resolve_config([args.source], None)
     field_map = build_field_map(args.map, args.mapping, args.map_relation,
-                                configured=config.import_tables)
+                                configured=config.import_tables, config_file=config.file)
     if args.output:
         output = Path(args.output)
     else:

@@ -126,16 +126,18 @@ def _relation_target(name: str, target: str, origin: str) -> tuple[str, str]:
 
 def build_field_map(pairs: Iterable[str] = (), mapping_file: str | Path | None = None,
                     relation_pairs: Iterable[str] = (),
-                    configured: dict[str, dict[str, str]] | None = None) -> FieldMap:
+                    configured: dict[str, dict[str, str]] | None = None,
+                    config_file: str | None = None) -> FieldMap:
     """A ``FieldMap`` from ``NAME=FIELD`` pairs, a TOML file's ``[columns]`` (and
     ``[relations]``) table, and the project config's ``[import]`` tables (``configured``:
     ``{"columns": {...}, "relations": {...}}``); the command line wins."""
     user: dict[str, str] = {}
     relations: dict[str, str] = {}
+    shown = config_file or "config"
     for name, target in (configured or {}).get("columns", {}).items():
-        user[name.strip().lower()] = _check_target(target, "config [import.columns]")
+        user[name.strip().lower()] = _check_target(target, f"{shown} [import.columns]")
     for name, target in (configured or {}).get("relations", {}).items():
-        key, value = _relation_target(name, target, "config [import.relations]")
+        key, value = _relation_target(name, target, f"{shown} [import.relations]")
         relations[key] = value
     if mapping_file is not None:
         shown = str(mapping_file)

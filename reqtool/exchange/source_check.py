@@ -98,7 +98,8 @@ def check_sources(paths: Sequence[str | Path], *, config_file: str | Path | None
     """Check ``paths``: YAML documents and folders as ``check_paths`` does, files of other
     tools (.docx, .reqif, .reqifz, .xlsx) imported in memory and located in the source."""
     config = resolve_config(paths, config_file)
-    mapping = field_map or build_field_map(configured=config.import_tables)
+    mapping = field_map or build_field_map(configured=config.import_tables,
+                                           config_file=config.file)
     documents: list[LoadedDocument] = []
     placements: dict[str, _Placement] = {}
     errors: list[SourceError] = []

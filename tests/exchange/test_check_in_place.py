@@ -250,3 +250,15 @@ def test_language_findings_at_the_word_in_the_paragraph(tmp_path: Path) -> None:
     text = "TVC-9: The actuator shall respond fast, if possible."
     assert where["vague-term"] == f"¶2:{text.index('fast') + 1}"
     assert where["escape-clause"] == f"¶2:{text.index('if possible') + 1}"
+
+
+def test_config_import_columns_and_bad_relations(tmp_path: Path, cli: Cli, write: Any) -> None:
+    source = _sheet(tmp_path / "sheet.xlsx", [["Nummer", "Art", "Obergrenze [deg]"],
+                                              ["V-1", "vector_angle", 5]])
+    write("reqtool.toml", '[import.columns]\nNummer = "id"\nArt = "kind"\n'
+          '"Obergrenze [deg]" = "max"\n')
+    result = check_sources([str(source)], config_file=tmp_path / "reqtool.toml")
+    assert not result.errors and [d.vector_angle_deg for d in result.documents] == [5.0]
+    write("bad.toml", '[import.relations]\nrealizes = "parent"\n')
+    status, _, err = cli("check", str(source), "--config", str(tmp_path / "bad.toml"))
+    assert status == 2 and "bad.toml [import.relations]" in err and "not 'parent'" in err
