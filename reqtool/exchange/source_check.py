@@ -140,4 +140,6 @@ def check_sources(paths: Sequence[str | Path], *, config_file: str | Path | None
                 place = locations[declared.index] if declared.index < len(locations) else None
                 if place is not None and place.position is not None:
                     declared.position = place.position  # JUnit's line: the SPEC-OBJECT's
+                elif place is not None:
+                    declared.where = place.where
     return result

@@ -105,6 +105,7 @@ class DeclaredId:
     index: int = 0
     kind: str | None = None
     title: str | None = None
+    where: str | None = None  # a Word paragraph or Excel cell (a document checked in place)
 
 
 @dataclass(slots=True)

@@ -78,7 +78,8 @@ def test_check_docx_locates_findings_at_paragraphs_and_rows(tmp_path: Path, cli:
                if "logicalLocations" in r["locations"][0]]
     assert "table 1 row 3" in logical
     status, out, _ = cli("check", str(source), "--format", "junit")
-    assert "TVC-3" in out and "table 1 row 3" in out
+    assert "TVC-3" in out and 'location="' in out and "spec.docx:table 1 row 3\"" in out
+    assert ' line="' not in out  # a Word file has no lines to point at
 
 
 def test_word_id_pattern_config_and_errors(tmp_path: Path, cli: Cli, write: Any) -> None:

@@ -13,9 +13,11 @@ DOCUMENT_CASE = "(document)"
 
 
 def _case(suite: ET.Element, file: str, name: str, line: int | None,
-          findings: list[Finding]) -> tuple[int, int]:
+          findings: list[Finding], where: str | None = None) -> tuple[int, int]:
     case = ET.SubElement(suite, "testcase", classname=file, name=name, file=file)
-    if line is not None:
+    if where is not None:  # a Word paragraph or Excel cell: there is no line
+        case.set("location", f"{file}:{where}")
+    elif line is not None:
         case.set("line", str(line))
     errors = [f for f in findings if f.severity is Severity.ERROR]
     others = [f for f in findings if f.severity is not Severity.ERROR]
@@ -41,7 +43,7 @@ def to_element(result: CheckResult) -> ET.Element:
         for decl in doc.ids:
             names.append(decl.id)
             mine = [f for f in findings if f.requirement == decl.id and decl.file == f.file]
-            t, f = _case(suite, doc.file, decl.id, decl.position.line, mine)
+            t, f = _case(suite, doc.file, decl.id, decl.position.line, mine, decl.where)
             tests, failures = tests + t, failures + f
         rest = [f for f in findings if f.requirement not in names]
         t, f = _case(suite, doc.file, DOCUMENT_CASE, None, rest)
