@@ -338,9 +338,13 @@ class _DocumentCheck:
         s = self.summary
         if s.design_point_hz is None or s.vector_angle_deg is None:
             return
+        inferred = any(e is not None and e.inference is not None
+                       for e in (self.beta_entry, self.rate_entry))
+        sources = (f"From β_max of {s.vector_angle_requirement} and ω_SR of "
+                   f"{s.slew_rate_requirement}.",) if inferred else ()
         self.emit("design-point", None,
                   f"design point D_P = {format_number(s.design_point_hz, 2, trim=False)} Hz at "
-                  f"{_deg(s.vector_angle_deg, 4)} (Eq. 4)",
+                  f"{_deg(s.vector_angle_deg, 4)} (Eq. 4)", sources,
                   data={"design_point_hz": s.design_point_hz,
                         "vector_angle_deg": s.vector_angle_deg,
                         "slew_rate_deg_s": s.slew_rate_deg_s})

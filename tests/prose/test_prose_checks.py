@@ -61,6 +61,10 @@ def test_ariane5_in_prose_gets_the_findings_of_the_typed_document(write: Write) 
     assert 'inferred from the text: "bandwidth of 10 Hz"' in bandwidth.message
     assert (bandwidth.line, bandwidth.column) == (16, 41)  # the word "bandwidth"
     assert any("ω_SR of A5-P-2 is inferred from the text" in n for n in bandwidth.notes)
+    [design] = [f for f in prose.findings if f.rule == "design-point"]
+    assert design.notes[1:] == (
+        'β_max of A5-P-1 is inferred from the text: "deflect the nozzle up to ±5°".',
+        'ω_SR of A5-P-2 is inferred from the text: "minimum vector slew rate of 15 °/s".')
 
 
 # Table 1 of the paper, each system's requirements as one paragraph of prose each
