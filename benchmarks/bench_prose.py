@@ -76,21 +76,24 @@ def generate(folder: Path, files: int, per_file: int, *, text: bool, seed: int =
     return paths
 
 
-def best_of(runs: int, action: Callable[[], object]) -> float:
-    times = []
+def best_of(runs: int, *actions: Callable[[], object]) -> list[float]:
+    """The best time of each action, the actions run in turn (so that a busy machine slows
+    both alike), the reading cache cleared before each run."""
+    times: list[list[float]] = [[] for _ in actions]
     for _ in range(runs):
-        prose._cached.cache_clear()
-        start = time.perf_counter()
-        action()
-        times.append(time.perf_counter() - start)
-    return min(times)
+        for action, measured in zip(actions, times, strict=True):
+            prose._cached.cache_clear()
+            start = time.perf_counter()
+            action()
+            measured.append(time.perf_counter() - start)
+    return [min(t) for t in times]
 
 
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--files", type=int, default=100)
     parser.add_argument("--per-file", type=int, default=100)
-    parser.add_argument("--runs", type=int, default=3)
+    parser.add_argument("--runs", type=int, default=5)
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp)
@@ -103,8 +106,9 @@ def main() -> None:
         text_result = check_paths([root / "text"], config=config)
         inferred = sum(f.rule == "inferred-from-text" for f in text_result.findings)
         assert len(typed_result.files) == len(typed) and len(text_result.files) == len(texts)
-        t_typed = best_of(args.runs, lambda: check_paths([root / "typed"], config=config))
-        t_text = best_of(args.runs, lambda: check_paths([root / "text"], config=config))
+        t_typed, t_text = best_of(args.runs,
+                                  lambda: check_paths([root / "typed"], config=config),
+                                  lambda: check_paths([root / "text"], config=config))
     ratio = t_text / t_typed
     print(f"requirements per variant: {total} in {args.files} files")
     print(f"text requirements with parameters read: {inferred} of {total}")

@@ -13,6 +13,7 @@ from __future__ import annotations
 import functools
 import re
 from importlib import resources
+from typing import Any
 
 from reqtool.check.config import VOCABULARY_RULES, CheckConfig
 from reqtool.check.rules import RULES
@@ -56,9 +57,29 @@ def _matcher(extra: tuple[tuple[str, tuple[str, ...]], ...]
     for rule in VOCABULARY_RULES:
         for phrase in (*vocabulary(rule), *added.get(rule, ())):
             rule_of.setdefault(_key(phrase), rule)
-    phrases = sorted(rule_of, key=len, reverse=True)
-    body = "|".join(r"\s+".join(re.escape(part) for part in p.split()) for p in phrases)
+    body = _trie(sorted(rule_of))
     return re.compile(rf"(?<![\w/-])(?:{body})(?![\w/]|-\w)", re.I), rule_of
+
+
+def _trie(phrases: list[str]) -> str:
+    """One regular expression for many phrases, their common prefixes factored out (much
+    faster than a flat alternation); a longer phrase is tried before its prefix."""
+    root: dict[str, Any] = {}
+    for phrase in phrases:
+        node = root
+        for char in phrase:
+            node = node.setdefault(char, {})
+        node[""] = {}
+
+    def emit(node: dict[str, Any]) -> str:
+        branches = [(r"\s+" if char == " " else re.escape(char)) + emit(child)
+                    for char, child in sorted(node.items()) if char]
+        if not branches:
+            return ""
+        body = branches[0] if len(branches) == 1 else "(?:" + "|".join(branches) + ")"
+        return f"(?:{body})?" if "" in node else body
+
+    return emit(root)
 
 
 def check_language(doc: LoadedDocument, config: CheckConfig) -> list[Finding]:

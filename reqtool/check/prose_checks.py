@@ -44,7 +44,7 @@ def inferred_entries(doc: LoadedDocument, config: CheckConfig
             continue
         read, unusable = [], []
         for parameter in read_parameters(req.text):
-            data = {"id": req.id, "kind": parameter.kind, **parameter.fields()}
+            data = {"id": req.id, "kind": parameter.kind, **parameter.fields(quantities=True)}
             try:
                 typed = _ADAPTER.validate_python(data)
             except ValidationError as exc:

@@ -70,6 +70,8 @@ _UNIT = re.compile(
 _UNIT_TEXT = [text for _, text in words.UNITS]
 _NAMES = re.compile("|".join(f"(?P<n{i}>{p})" for i, (p, _, _) in
                              enumerate(words.PARAMETER_NAMES)), re.I)
+# Where a parameter name can start: the names are only tried there (a fast first pass).
+_NAME_STARTS = re.compile(words.NAME_STARTS, re.I)
 _SENTENCE_END = re.compile(r"(?<=[.!?])\s+(?=[A-Z(\"“'‘]|$)|\n\s*\n|\s*[\n•]\s*(?=[-*•]|\d+[.)]\s)")
 _LOWER_BEFORE = re.compile(rf"(?:{words.LOWER_BEFORE})\s*[:=]?\s*(?:an?\s+|the\s+)?$", re.I)
 _UPPER_BEFORE = re.compile(rf"(?:{words.UPPER_BEFORE})\s*[:=]?\s*(?:an?\s+|the\s+)?$", re.I)
@@ -107,18 +109,23 @@ class ReadParameter:
     quote: str
     values: tuple[ReadValue, ...]
 
-    def fields(self) -> dict[str, Any]:
-        """The typed fields it amounts to, as YAML data (``{"min": "15 deg/s"}``)."""
+    def fields(self, *, quantities: bool = False) -> dict[str, Any]:
+        """The typed fields it amounts to, as YAML data (``{"min": "15 deg/s"}``), or with
+        the parsed ``Quantity`` objects (which the models take as they are)."""
+
+        def shown(value: ReadValue) -> Any:
+            return value.quantity if quantities and value.quantity is not None else value.text
+
         if self.kind == "duty_cycle":
-            points: dict[int, dict[str, str]] = {}
+            points: dict[int, dict[str, Any]] = {}
             for value in self.values:
-                points.setdefault(value.point, {})[value.field] = value.text
+                points.setdefault(value.point, {})[value.field] = shown(value)
             if len(points) == 1:
                 return dict(points[min(points)])
             return {"points": [points[n] for n in sorted(points)]}
         out: dict[str, Any] = {}
         for value in self.values:
-            out.setdefault(value.field, value.text)
+            out.setdefault(value.field, shown(value))
         return out
 
     def value_for(self, *path: str | int) -> ReadValue | None:
@@ -196,8 +203,15 @@ def _sentences(text: str) -> list[tuple[int, int]]:
 
 
 def _names(text: str, start: int, end: int) -> list[_Token]:
-    found = []
-    for match in _NAMES.finditer(text, start, end):
+    found: list[_Token] = []
+    stop = start
+    for candidate in _NAME_STARTS.finditer(text, start, end):
+        if candidate.start() < stop:
+            continue
+        match = _NAMES.match(text, candidate.start(), end)
+        if match is None:
+            continue
+        stop = match.end()
         index = int((match.lastgroup or "n0")[1:])
         _, kind, name_field = words.PARAMETER_NAMES[index]
         before = text[max(start, match.start() - 40):match.start()]

@@ -37,6 +37,12 @@ PARAMETER_NAMES: tuple[tuple[str, str, str | None], ...] = (
     (r"phase\s+margins?", "stability_margin", "phase_margin"),
 )
 
+# The first letters of every name above (each name must start where one of these does).
+NAME_STARTS = (r"(?<![\w])(?:vector|nozzle|deflect|gimbal|angular|slew|rates?\b|ω|no[\s-]*load|"
+               r"omni|thrust|β|beta|closed|small|actuator|band|frequency|B_?\{?w|duty|operat|"
+               r"mission|T_?\{?op|steady|static|position|SSE|percent|overshoot|gain|phase|"
+               r"acceleration)")
+
 # Units as specifications write them -> the unit text the quantity parser reads.
 # Longest first; each must end at a word boundary (checked by the reader).
 UNITS: tuple[tuple[str, str], ...] = (

@@ -89,6 +89,12 @@ def _flow(source: str, start: int, end: int, quote: str) -> tuple[str, list[int]
             where.extend([a] * max(breaks, 1))
         join = False
         breaks = 0
+        segment = source[a:b]
+        if quote == "" or (quote == "'" and "'" not in segment) or (
+                quote == '"' and "\\" not in segment):
+            chars.append(segment)  # nothing to unescape on this line
+            where.extend(range(a, b))
+            continue
         i = a
         while i < b:
             c = source[i]
@@ -170,9 +176,8 @@ def _block_with(source: str, lines: list[tuple[int, int]], indent: int, folded: 
         where.extend(trailing)
         trailing = []
         leading_blank = trailing_blank
-        for i in range(content_start, b):
-            chars.append(source[i])
-            where.append(i)
+        chars.append(source[content_start:b])
+        where.extend(range(content_start, b))
         leading_break = [b]
         started = True
     if chomp != "-":

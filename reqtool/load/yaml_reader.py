@@ -55,6 +55,7 @@ class LoadedYaml:
     text: str = ""  # the source text, for positions inside string values
     scalars: dict[PathKey, ScalarSpan] = field(default_factory=dict)
     _line_starts: list[int] | None = None
+    _offsets: dict[PathKey, list[int] | None] = field(default_factory=dict)
 
     def position(self, path: PathKey) -> Position | None:
         """The position recorded for ``path``, or for its closest recorded ancestor."""
@@ -73,7 +74,10 @@ class LoadedYaml:
         value = self._value(path)
         if span is None or not isinstance(value, str):
             return self.position(path)
-        where = value_positions(self.text, span, value)
+        if path in self._offsets:
+            where = self._offsets[path]
+        else:
+            where = self._offsets[path] = value_positions(self.text, span, value)
         if where is None or not where:
             return self.index_position(span.start)
         return self.index_position(where[min(max(offset, 0), len(where) - 1)])
