@@ -347,3 +347,23 @@ def test_a_parameter_without_its_unit_is_one_finding(write: Write) -> None:
           - {id: T-2, kind: text, text: The slew rate shall be at least 15.}
         """, 'required = ["vector_angle", "slew_rate"]\n')
     assert [f.rule for f in result.findings] == ["missing-unit"]
+
+
+def test_machine_output_carries_the_word_offsets(write: Write,
+                                                 cli: Callable[..., tuple[int, str, str]]
+                                                 ) -> None:
+    import json
+
+    path = write("doc.yaml", "document: D\nrequirements:\n"
+                 "  - {id: T-1, kind: text, text: The actuator shall be adequate.}\n")
+    write("reqtool.toml", "required = []\n")
+    status, out, _ = cli("check", str(path), "--format", "json")
+    assert status == 0
+    [finding] = json.loads(out)["findings"]
+    assert finding["rule"] == "vague-term"
+    assert (finding["data"]["text_offset"], finding["data"]["text_end"]) == (22, 30)
+    status, out, _ = cli("check", str(path), "--format", "sarif")
+    [result] = json.loads(out)["runs"][0]["results"]
+    assert result["properties"]["words"] == "adequate"
+    region = result["locations"][0]["physicalLocation"]["region"]
+    assert (region["startLine"], region["startColumn"]) == (3, 55)
