@@ -147,6 +147,16 @@ READ: list[tuple[str, list[tuple[str, Fields]]]] = [
     ("The actuator shall provide a no-load rate of 30 °/s.", [("slew_rate", {"min": "30 deg/s"})]),
     ("The thrust vector control shall provide ±5 degrees of deflection.",
      [("vector_angle", {"max": "5 deg"})]),
+    # -- two bounds, tolerances and conditions in one statement
+    ("The slew rate shall not be less than 15°/s and not more than 25°/s.",
+     [("slew_rate", {"min": "15 deg/s", "max": "25 deg/s"})]),
+    ("The slew rate shall be greater than 15 °/s but less than 30 °/s.",
+     [("slew_rate", {"min": "15 deg/s", "max": "30 deg/s"})]),
+    ("The actuator shall provide a slew rate of 15 °/s ±10%.",
+     [("slew_rate", {"min": "15 deg/s"})]),
+    ("The phase margin shall be at least 45° at the 3 Hz crossover.",
+     [("stability_margin", {"phase_margin": "45 deg"})]),
+    ("The overshoot shall not exceed 10 % for a step of 1°.", [("overshoot", {"max": "10 %"})]),
 ]
 
 NOT_READ: list[str] = [
