@@ -61,6 +61,10 @@ def test_ariane5_in_prose_gets_the_findings_of_the_typed_document(write: Write) 
     assert 'inferred from the text: "bandwidth of 10 Hz"' in bandwidth.message
     assert (bandwidth.line, bandwidth.column) == (16, 41)  # the word "bandwidth"
     assert any("ω_SR of A5-P-2 is inferred from the text" in n for n in bandwidth.notes)
+    [design] = [f for f in prose.findings if f.rule == "design-point"]
+    assert design.notes[1:] == (
+        'β_max of A5-P-1 is inferred from the text: "deflect the nozzle up to ±5°".',
+        'ω_SR of A5-P-2 is inferred from the text: "minimum vector slew rate of 15 °/s".')
 
 
 # Table 1 of the paper, each system's requirements as one paragraph of prose each
@@ -343,3 +347,23 @@ def test_a_parameter_without_its_unit_is_one_finding(write: Write) -> None:
           - {id: T-2, kind: text, text: The slew rate shall be at least 15.}
         """, 'required = ["vector_angle", "slew_rate"]\n')
     assert [f.rule for f in result.findings] == ["missing-unit"]
+
+
+def test_machine_output_carries_the_word_offsets(write: Write,
+                                                 cli: Callable[..., tuple[int, str, str]]
+                                                 ) -> None:
+    import json
+
+    path = write("doc.yaml", "document: D\nrequirements:\n"
+                 "  - {id: T-1, kind: text, text: The actuator shall be adequate.}\n")
+    write("reqtool.toml", "required = []\n")
+    status, out, _ = cli("check", str(path), "--format", "json")
+    assert status == 0
+    [finding] = json.loads(out)["findings"]
+    assert finding["rule"] == "vague-term"
+    assert (finding["data"]["text_offset"], finding["data"]["text_end"]) == (22, 30)
+    status, out, _ = cli("check", str(path), "--format", "sarif")
+    [result] = json.loads(out)["runs"][0]["results"]
+    assert result["properties"]["words"] == "adequate"
+    region = result["locations"][0]["physicalLocation"]["region"]
+    assert (region["startLine"], region["startColumn"]) == (3, 55)
