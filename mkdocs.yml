@@ -24,6 +24,8 @@ nav:
       - Rules: reference/rules.md
       - CI, code scanning and pre-commit: ci.md
       - Editors: reference/editors.md
+      - Prose requirements: reference/prose.md
+      - Word, ReqIF and Excel documents: reference/documents.md
   - Design: design.md
 validation:
   omitted_files: warn

@@ -9,6 +9,15 @@ slew_rate_tolerance = 0.05        # bandwidth/duty-cycle excess that is only a w
 [rules]                           # re-level or switch off any rule
 missing-parameter = "off"
 bandwidth-exceeds-slew-rate = "warning"
+
+[vocabulary]                      # words added to the language rules' lists
+vague-term = ["nominal", "state-of-the-art"]
+tbd = ["XXX"]
+
+[import.columns]                  # reqtool import / check of .xlsx, .docx, .reqif files
+"Req ID" = "id"
+[import.relations]                # ReqIF relation types that are derivations
+realizes = "derived_from"
 ```
 """
 
@@ -33,6 +42,15 @@ PAPER_PARAMETERS = (
 )
 
 Level = Literal["off", "info", "warning", "error"]
+VOCABULARY_RULES = ("vague-term", "escape-clause", "open-ended", "combinator", "tbd")
+
+
+class _ImportTables(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    columns: dict[str, str] = Field(default_factory=dict)
+    relations: dict[str, str] = Field(default_factory=dict)
+    id_pattern: str | None = None
 
 
 class _ConfigFile(BaseModel):
@@ -43,8 +61,11 @@ class _ConfigFile(BaseModel):
     required: list[str] = Field(default_factory=lambda: list(PAPER_PARAMETERS))
     slew_rate_tolerance: float = Field(0.05, ge=0, allow_inf_nan=False)
     rules: dict[str, Level] = Field(default_factory=dict)
+    vocabulary: dict[str, list[str]] = Field(default_factory=dict)
     analyses: list[str] = Field(default_factory=lambda: ["analyses"])
     output: str = "out"
+    import_: _ImportTables = Field(default_factory=lambda: _ImportTables(),
+                                   alias="import")
 
 
 @dataclass(frozen=True, slots=True)
@@ -58,8 +79,12 @@ class CheckConfig:
     required: tuple[str, ...] = PAPER_PARAMETERS
     slew_rate_tolerance: float = 0.05
     levels: dict[str, Severity | None] = field(default_factory=dict)
+    vocabulary: dict[str, tuple[str, ...]] = field(default_factory=dict)
     analyses: tuple[str, ...] = ("analyses",)
     output: str = "out"
+    # [import] tables: {"columns": {...}, "relations": {...}}; "id_pattern" for Word files
+    import_tables: dict[str, dict[str, str]] = field(default_factory=dict)
+    id_pattern: str | None = None
 
     def severity(self, rule: str, default: Severity) -> Severity | None:
         """The severity of ``rule`` here, or None when it is switched off."""
@@ -155,7 +180,7 @@ def load_config(path: Path | None, root: Path | None = None) -> CheckConfig:
         message = f"{'.'.join(map(str, error['loc']))}: {error['msg']}"
         if error["type"] == "extra_forbidden":
             message = (f"unknown setting '{key}'; known: "
-                       f"{', '.join(_ConfigFile.model_fields)}")
+                       f"{', '.join(f.alias or n for n, f in _ConfigFile.model_fields.items())}")
         raise SourceError(shown, message, _key_position(text, key)) from None
     for rule in parsed.rules:
         if rule not in RULES:
@@ -165,11 +190,22 @@ def load_config(path: Path | None, root: Path | None = None) -> CheckConfig:
         if kind not in KIND_NAMES:
             raise SourceError(shown, f"unknown requirement kind '{kind}' in required; use "
                               f"one of: {', '.join(KIND_NAMES)}", _key_position(text, "required"))
+    for rule, phrases in parsed.vocabulary.items():
+        if rule not in VOCABULARY_RULES:
+            raise SourceError(shown, f"unknown word list '{rule}' in [vocabulary]; use one of: "
+                              f"{', '.join(VOCABULARY_RULES)}", _key_position(text, rule))
+        if any(not phrase.strip() for phrase in phrases):
+            raise SourceError(shown, f"[vocabulary] {rule}: an empty word; remove it",
+                              _key_position(text, rule))
     levels = {name: None if level == "off" else Severity.parse(level)
               for name, level in parsed.rules.items()}
     return CheckConfig(
         root=path.parent.resolve(), file=shown, paths=tuple(parsed.paths),
         exclude=tuple(parsed.exclude), required=tuple(parsed.required),
         slew_rate_tolerance=parsed.slew_rate_tolerance, levels=levels,
+        vocabulary={k: tuple(v) for k, v in parsed.vocabulary.items()},
         analyses=tuple(parsed.analyses), output=parsed.output,
+        import_tables={"columns": dict(parsed.import_.columns),
+                       "relations": dict(parsed.import_.relations)},
+        id_pattern=parsed.import_.id_pattern,
     )

@@ -22,7 +22,9 @@ def register(subparsers: Any) -> None:
                     "could not be read or bad usage.")
     parser.add_argument("paths", nargs="*", metavar="PATH",
                         help="documents or folders (default: the config's `paths`, "
-                             "i.e. requirements/)")
+                             "i.e. requirements/); a Word (.docx), ReqIF (.reqif, .reqifz) "
+                             "or Excel (.xlsx) file is imported in memory and its findings "
+                             "are located in it (spec.docx:¶42, Sheet1!C12)")
     parser.add_argument("--format", choices=FORMATS, default="text",
                         help="output format (default: text)")
     parser.add_argument("-o", "--output", metavar="FILE",
@@ -72,6 +74,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _check(args: argparse.Namespace) -> CheckResult:
     from reqtool.check.runner import CheckResult, check_paths, resolve_config
+    from reqtool.exchange.source_check import check_sources, is_foreign
 
     paths: list[str] | None = args.paths or None
     config = None
@@ -80,8 +83,16 @@ def _check(args: argparse.Namespace) -> CheckResult:
         paths = project_documents(paths, config)
         if not paths:  # none of the changed files is a document: nothing to check
             return CheckResult(config)
+    foreign = [p for p in args.paths if is_foreign(p)]
     if args.fix or args.diff:
+        if foreign:
+            from reqtool.cli.main import UsageError
+
+            raise UsageError("--fix and --diff change YAML documents; a Word, ReqIF or Excel "
+                             "file is checked where it is (run `reqtool import` to convert it)")
         _fix(args, paths)
+    if foreign:
+        return check_sources(args.paths, config_file=args.config)
     return check_paths(paths, config=config, config_file=args.config)
 
 

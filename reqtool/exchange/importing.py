@@ -6,20 +6,31 @@ atomically). Bad input raises ``SourceError`` and writes nothing.
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
+from typing import Any
+
+from pydantic import TypeAdapter, ValidationError
 
 from reqtool.atomic_write import write_atomic
 from reqtool.exchange.document_data import ordered_requirement
+from reqtool.exchange.docx_import import read_docx
 from reqtool.exchange.field_mapping import FieldMap
-from reqtool.exchange.reqif_import import ImportedDocument, convert_reqif, parse_reqif
+from reqtool.exchange.imported import ImportedDocument
+from reqtool.exchange.reqif_import import convert_reqif, parse_reqif
 from reqtool.exchange.reqifz_archive import MAX_MEMBER_BYTES, read_archive
 from reqtool.exchange.xlsx_import import read_xlsx
 from reqtool.exchange.yaml_writer import render_yaml
 from reqtool.load.diagnostics import SourceError
+from reqtool.load.model import Requirement
+from reqtool.load.prose import infer_requirement
 from reqtool.load.yaml_reader import parse_yaml
 
-FORMATS = {".reqif": "reqif", ".xml": "reqif", ".reqifz": "reqifz", ".xlsx": "xlsx"}
+_REQUIREMENT: TypeAdapter[Any] = TypeAdapter(Requirement)
+
+FORMATS = {".reqif": "reqif", ".xml": "reqif", ".reqifz": "reqifz", ".xlsx": "xlsx",
+           ".docx": "docx"}
 YAML_SUFFIXES = (".yaml", ".yml")
 
 
@@ -45,34 +56,37 @@ def _read(path: Path, name: str) -> bytes:
 
 
 def convert_file(source: Path, field_map: FieldMap, *, sheet: str | None = None,
-                 title: str | None = None
+                 title: str | None = None, id_pattern: str | None = None
                  ) -> tuple[list[ImportedDocument], dict[str, bytes]]:
     """The documents (and, for .reqifz, the attachments) of ``source``."""
     name = str(source)
     kind = FORMATS.get(source.suffix.lower())
     if kind is None:
-        raise SourceError(name, "unknown format; reqtool import reads .reqif, .reqifz and "
-                          ".xlsx files")
+        raise SourceError(name, "unknown format; reqtool import reads .reqif, .reqifz, "
+                          ".xlsx and .docx files")
     if not source.is_file():
         raise SourceError(name, "no such file")
+    if kind == "docx":
+        return [read_docx(source, name, field_map, id_pattern=id_pattern, title=title)], {}
     if kind == "xlsx":
         return [read_xlsx(source, name, field_map, sheet=sheet, title=title)], {}
     if kind == "reqif":
-        bundle = parse_reqif(_read(source, name), name)
-        return convert_reqif(bundle, name, field_map, source.stem), {}
+        return convert_reqif([parse_reqif(_read(source, name), name)], name, field_map,
+                             source.stem), {}
     contents = read_archive(source, name)
-    documents: list[ImportedDocument] = []
-    for member, raw in contents.documents.items():
-        shown = f"{name}!{member}"
-        documents.extend(convert_reqif(parse_reqif(raw, shown), shown, field_map,
-                                       PurePosixPath(member).stem))
-    return documents, contents.attachments
+    parts = [parse_reqif(raw, f"{name}!{member}") for member, raw in contents.documents.items()]
+    stem = PurePosixPath(next(iter(contents.documents))).stem
+    return convert_reqif(parts, name, field_map, stem), contents.attachments
 
 
 def plan_import(source: Path, output: Path, field_map: FieldMap, *, force: bool = False,
-                sheet: str | None = None, title: str | None = None) -> ImportPlan:
-    """Convert ``source`` and decide where each file goes; nothing is written yet."""
-    documents, attachments = convert_file(source, field_map, sheet=sheet, title=title)
+                sheet: str | None = None, title: str | None = None,
+                id_pattern: str | None = None, schema: Path | None = None) -> ImportPlan:
+    """Convert ``source`` and decide where each file goes; nothing is written yet.
+
+    ``schema``: the JSON Schema the documents name in their editor modeline."""
+    documents, attachments = convert_file(source, field_map, sheet=sheet, title=title,
+                                          id_pattern=id_pattern)
     plan = ImportPlan()
     single = output.suffix.lower() in YAML_SUFFIXES
     if single and len(documents) > 1:
@@ -89,8 +103,13 @@ def plan_import(source: Path, output: Path, field_map: FieldMap, *, force: bool 
         used.add(target)
         data = dict(doc.data)
         data["requirements"] = [ordered_requirement(item) if isinstance(item, dict) else item
-                                for item in data.get("requirements", [])]
-        text = render_yaml(data, [f"Imported from {source.name} by reqtool import."])
+                                for item in typed_from_prose(data.get("requirements", []),
+                                                             str(source), plan.notes)]
+        head = [f"Imported from {source.name} by reqtool import."]
+        if schema is not None:
+            relative = os.path.relpath(schema, target.parent.resolve())
+            head.insert(0, f"yaml-language-server: $schema={Path(relative).as_posix()}")
+        text = render_yaml(data, head)
         parse_yaml(text, str(target))  # our own output must read back; a bug otherwise
         plan.outputs.append((target, text))
         plan.documents.append(target)
@@ -106,6 +125,41 @@ def plan_import(source: Path, output: Path, field_map: FieldMap, *, force: bool 
                 raise SourceError(str(target), "already exists; nothing was written (use "
                                   "--force to overwrite)")
     return plan
+
+
+def typed_from_prose(entries: list[Any], name: str, notes: list[str]) -> list[Any]:
+    """``kind: text`` requirements whose text states one parameter completely, written as
+    that typed requirement (the text kept, the fields read listed in ``inferred``)."""
+    out: list[Any] = []
+    typed: list[str] = []
+    stayed: list[str] = []
+    for entry in entries:
+        if not isinstance(entry, dict) or entry.get("kind") != "text":
+            out.append(entry)
+            continue
+        inferred = infer_requirement(entry)
+        valid = inferred is not None and _valid(inferred)
+        out.append(inferred if valid else entry)
+        (typed if valid else stayed).append(str(entry.get("id")))
+    if typed:
+        notes.append(f"{name}: {len(typed)} requirements read from their text as typed "
+                     f"fields (listed in 'inferred'): {_some(typed)}")
+    if stayed:
+        notes.append(f"{name}: {len(stayed)} requirements stayed kind: text (their text "
+                     f"states no one complete parameter): {_some(stayed)}")
+    return out
+
+
+def _some(ids: list[str]) -> str:
+    return ", ".join(ids[:5]) + (f" and {len(ids) - 5} more" if len(ids) > 5 else "")
+
+
+def _valid(item: dict[str, Any]) -> bool:
+    try:
+        _REQUIREMENT.validate_python(item)
+    except ValidationError:
+        return False
+    return True
 
 
 def write_plan(plan: ImportPlan) -> None:

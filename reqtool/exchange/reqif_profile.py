@@ -15,9 +15,18 @@ import re
 from reqtool.exchange.document_data import HEADER_FIELDS, REQUIREMENT_FIELDS
 
 STRING_TYPE = "reqtool-string"
+XHTML_TYPE = "reqtool-xhtml"
+# Prose is written as XHTML (ReqIF.Text), as DOORS and StrictDoc write and read it; a
+# STRING attribute loses non-ASCII text in some of them (StrictDoc showed ±3° as Â±3Â°).
+XHTML_FIELDS = frozenset({"text"})
 REQUIREMENT_TYPE = "reqtool-requirement-type"
 DOCUMENT_TYPE = "reqtool-document-type"
 DERIVED_FROM_TYPE = "reqtool-derived-from-type"
+HEADING_TYPE = "reqtool-heading-type"
+# A heading is a SPEC-OBJECT of its own type whose text is the ReqIF Implementation Guide's
+# standard chapter name; its level is its depth in the SPEC-HIERARCHY.
+HEADING_ATTRIBUTE = "reqtool-heading-attribute-chapter-name"
+HEADING_NAME = "ReqIF.ChapterName"
 FILE_ATTRIBUTE = "file"
 
 STANDARD_NAMES = {"id": "ReqIF.ForeignID", "title": "ReqIF.Name", "text": "ReqIF.Text"}

@@ -9,7 +9,7 @@ from reqtool.load.quantities import format_number
 from reqtool.report.campaign_plots import campaign_svgs
 from reqtool.report.envelope_plot import envelope_svg
 from reqtool.report.html_data import page_json
-from reqtool.report.report_data import ReportData, unit_of
+from reqtool.report.report_data import ReportData, document_outlines, unit_of
 from reqtool.verify.runner import VERDICTS
 
 
@@ -35,6 +35,7 @@ def render_html(data: ReportData, title: str = "reqtool project") -> str:
         campaign_plots={key: campaign_svgs(record)
                         for key, record in data.result.campaigns.items()},
         unit=unit_of,
+        outlines=document_outlines(data.result),
         fmt=lambda value: format_number(float(value), 4),
         percent=lambda value: "—" if value is None else format_number(float(value), 4),
     )

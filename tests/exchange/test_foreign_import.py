@@ -83,21 +83,20 @@ def _workbook(path: Path, rows: list[list[Any]], sheet: str = "Spec") -> Path:
 
 ROWS: list[list[Any]] = [
     [None],
-    ["Req ID", "Title", "Type", "Maximum [deg]", "Minimum (deg/s)", "Bandwidth [Hz]",
+    ["Req ID", "Title", "Type", "Maximum [deg]", "Minimum (deg/s)", "Value", "Unit",
      "Amplitude", "Owner"],
-    ["X-1", "Vector angle", "vector angle", 5, None, None, None, "GNC"],
-    ["X-2", "Slew rate", "Slew rate", None, 15, None, None, None],
-    ["X-3", "Bandwidth", "bandwidth", None, None, None, "1 deg", "GNC"],
+    ["X-1", "Vector angle", "vector angle", 5, None, None, None, None, "GNC"],
+    ["X-2", "Slew rate", "Slew rate", None, 15, None, None, None, None],
+    ["X-3", "Bandwidth", "bandwidth", None, None, None, "Hz", "1 deg", "GNC"],
 ]
 
 
 def test_xlsx_rows_become_requirements_and_are_checked(tmp_path: Path, cli: Cli) -> None:
     rows = [row[:] for row in ROWS]
-    rows[4][5] = 10
+    rows[4][5] = 10  # Value 10, Unit Hz: a bandwidth's bare value is its minimum
     source = _workbook(tmp_path / "spec.xlsx", rows)
     status, out, err = cli("import", str(source), "-o", str(tmp_path / "out"),
-                           "--map", "Req ID=id", "--map", "Bandwidth [Hz]=min",
-                           "--title", "Booster")
+                           "--map", "Req ID=id", "--title", "Booster")
     assert status == 0, err
     path = tmp_path / "out" / "spec.yaml"
     data = read_yaml(path).data
@@ -134,3 +133,31 @@ def test_xlsx_values_without_units_are_reported_by_the_check(tmp_path: Path, cli
     status, out, err = cli("import", str(source), "-o", str(tmp_path / "o"))
     assert status == 0, err
     assert "unit-mismatch" in out and "has no unit" in out
+
+
+def test_two_columns_giving_one_field_of_a_row_is_an_error_naming_both(
+        tmp_path: Path, cli: Cli) -> None:
+    rows = [["id", "kind", "Minimum [deg/s]", "Minimum [Hz]"],
+            ["B-1", "slew_rate", 15, None],
+            ["B-2", "bandwidth", 2, 10]]
+    source = _workbook(tmp_path / "spec.xlsx", rows)
+    status, _, err = cli("import", str(source), "-o", str(tmp_path / "out"))
+    assert status == 2, err
+    assert "Spec!C3 and D3" in err
+    assert "'Minimum [deg/s]' and 'Minimum [Hz]' both give 'min'" in err
+    assert not (tmp_path / "out").exists()
+    rows[2][2] = None  # one value per row: each column fills 'min' of its own rows
+    source = _workbook(tmp_path / "spec.xlsx", rows)
+    status, _, err = cli("import", str(source), "-o", str(tmp_path / "out"))
+    assert status in (0, 1), err
+    one, two = read_yaml(tmp_path / "out" / "spec.yaml").data["requirements"]
+    assert one["min"] == "15 deg/s" and two["min"] == "10 Hz"
+
+
+def test_a_row_without_an_id_is_reported_as_such(tmp_path: Path, cli: Cli) -> None:
+    source = _workbook(tmp_path / "spec.xlsx", [["id", "kind", "max"],
+                                                ["Y-1", "vector_angle", "5 deg"],
+                                                [None, "vector_angle", "4 deg"]])
+    status, out, err = cli("import", str(source), "-o", str(tmp_path / "o"))
+    assert status == 0 and "Spec!row 3: the row has no id" in err
+    assert "missing field 'id'" in out

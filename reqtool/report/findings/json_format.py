@@ -6,7 +6,7 @@ import json
 from typing import Any
 
 from reqtool import __version__
-from reqtool.check.envelope_rules import DocumentSummary
+from reqtool.check.envelope_summary import DocumentSummary
 from reqtool.check.runner import CheckResult
 from reqtool.load.diagnostics import Finding, Severity
 
@@ -17,6 +17,7 @@ def finding_dict(finding: Finding) -> dict[str, Any]:
         "requirement": finding.requirement, "file": finding.file,
         "line": finding.line, "column": finding.column,
         "message": finding.message, "notes": list(finding.notes), "data": finding.data,
+        "where": finding.where, "location": finding.location,
     }
 
 

@@ -41,8 +41,9 @@ def to_element(result: CheckResult) -> ET.Element:
         findings = by_file.get(doc.file, [])
         properties = ET.SubElement(suite, "properties")
         for decl in doc.ids:
-            ET.SubElement(properties, "property", name=decl.id,
-                          value=f"{decl.file}:{decl.position.line}:{decl.position.column}")
+            place = (f"{decl.file}:{decl.where}" if decl.where is not None  # Word, Excel
+                     else f"{decl.file}:{decl.position.line}:{decl.position.column}")
+            ET.SubElement(properties, "property", name=decl.id, value=place)
         tests = failures = 0
         names = []
         for decl in doc.ids:

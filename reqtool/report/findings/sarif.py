@@ -51,12 +51,17 @@ class _Locator:
             return {"uri": path.as_uri()}
         return {"uri": quote(relative.as_posix(), safe="/"), "uriBaseId": SRCROOT}
 
-    def location(self, file: str, position: Position | None) -> dict[str, Any]:
-        where = position or self.document_line.get(file) or Position(1, 1)
-        return {"physicalLocation": {
+    def location(self, file: str, position: Position | None,
+                 where: str | None = None) -> dict[str, Any]:
+        at = position or self.document_line.get(file) or Position(1, 1)
+        location: dict[str, Any] = {"physicalLocation": {
             "artifactLocation": self.artifact(file),
-            "region": {"startLine": where.line, "startColumn": where.column},
+            "region": {"startLine": at.line, "startColumn": at.column},
         }}
+        if where is not None:  # a Word paragraph or an Excel cell: no line in a binary file
+            location["logicalLocations"] = [{"name": where, "fullyQualifiedName":
+                                             f"{file}:{where}", "kind": "element"}]
+        return location
 
     def base_ids(self) -> dict[str, Any]:
         return {SRCROOT: {
@@ -82,7 +87,7 @@ def _result(finding: Finding, locator: _Locator, fingerprint: str) -> dict[str, 
         "ruleIndex": _RULE_INDEX[finding.rule],
         "level": _LEVEL[finding.severity],
         "message": {"text": text},
-        "locations": [locator.location(finding.file, finding.position)],
+        "locations": [locator.location(finding.file, finding.position, finding.where)],
         "partialFingerprints": {FINGERPRINT: fingerprint},
     }
     properties: dict[str, Any] = dict(finding.data)
