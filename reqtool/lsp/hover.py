@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from reqtool.check.envelope_rules import PARAMETER_NAMES
+from reqtool.check.envelope_summary import PARAMETER_NAMES
 from reqtool.load.quantities import Quantity, format_number
 from reqtool.lsp.project import FileState, Project
 

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from reqtool.check.config import CheckConfig, find_config, load_config
-from reqtool.check.envelope_rules import DocumentSummary
+from reqtool.check.envelope_summary import DocumentSummary
 from reqtool.check.project_rules import check_project
 from reqtool.check.runner import discover, document_findings, finding_order
 from reqtool.load.diagnostics import Finding, SourceError

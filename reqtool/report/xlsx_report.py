@@ -69,7 +69,8 @@ def render_xlsx(data: ReportData) -> bytes:
     result, matrix = data.result, data.matrix
     sheet("Requirements",
           ["id", "document", "file", "kind", "title", "text", "values (with units)",
-           "derived from", "verdict", "why not verified / suspect", "synthetic evidence", "section"],
+           "derived from", "verdict", "why not verified / suspect", "synthetic evidence",
+           "section"],
           [[v.id, v.document, v.file, v.kind, v.title, v.text,
             requirement_values(v.entry.requirement if v.entry else None),
             ", ".join(v.parents), v.verdict, "; ".join([*v.reasons, *v.suspect_reasons]),

@@ -78,7 +78,7 @@ def test_check_docx_locates_findings_at_paragraphs_and_rows(tmp_path: Path, cli:
                if "logicalLocations" in r["locations"][0]]
     assert "table 1 row 3" in logical
     status, out, _ = cli("check", str(source), "--format", "junit")
-    assert "TVC-3" in out and 'location="' in out and "spec.docx:table 1 row 3\"" in out
+    assert "TVC-3" in out and "spec.docx:table 1 row 3\"" in out  # the suite's property
     assert ' line="' not in out  # a Word file has no lines to point at
 
 

@@ -111,8 +111,10 @@ def _results(result: CheckResult, locator: _Locator) -> list[dict[str, Any]]:
 
 def _display_name(rule: str) -> str:
     """A rule's ``name``: SARIF wants it different from the opaque ``id`` (multitool rule
-    SARIF1001), so ``bandwidth-without-amplitude`` is named ``BandwidthWithoutAmplitude``."""
-    return "".join(part.capitalize() for part in rule.split("-"))
+    SARIF1001, which compares without case), so ``bandwidth-without-amplitude`` is named
+    ``BandwidthWithoutAmplitude`` and a one-word id such as ``tbd`` is named ``TbdRule``."""
+    name = "".join(part.capitalize() for part in rule.split("-"))
+    return name if "-" in rule else f"{name}Rule"
 
 
 def to_dict(result: CheckResult) -> dict[str, Any]:
