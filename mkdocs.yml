@@ -19,14 +19,20 @@ nav:
   - Home: index.md
   - Tutorial: tutorial.md
   - The six-step method: method.md
+  - Guides:
+      - Analysis: analysis.md
+      - Monte Carlo campaigns: campaign.md
+      - Verification and reports: verification.md
+      - Exchange with other tools: exchange.md
+      - CI, code scanning and pre-commit: ci.md
   - Reference:
       - Requirement format: reference/format.md
-      - Rules: reference/rules.md
-      - CI, code scanning and pre-commit: ci.md
-      - Editors: reference/editors.md
       - Prose requirements: reference/prose.md
+      - Rules: reference/rules.md
       - Word, ReqIF and Excel documents: reference/documents.md
+      - Editors: reference/editors.md
   - Design: design.md
+  - Benchmarks: benchmarks.md
 validation:
   omitted_files: warn
   absolute_links: warn

@@ -1,4 +1,5 @@
-"""The README documents what exists: every rule, every kind, every flag it names."""
+"""The README and the docs pages document what exists: every rule, every kind, every flag
+they name."""
 
 from __future__ import annotations
 
@@ -13,23 +14,34 @@ from reqtool.load.model import KIND_NAMES
 from tests.conftest import ROOT
 
 README = (ROOT / "README.md").read_text(encoding="utf-8")
+RULES_PAGE = (ROOT / "docs" / "reference" / "rules.md").read_text(encoding="utf-8")
+FORMAT_PAGE = (ROOT / "docs" / "reference" / "format.md").read_text(encoding="utf-8")
+DOCS = "\n".join(page.read_text(encoding="utf-8")
+                 for page in sorted((ROOT / "docs").rglob("*.md")))
 
 
-def _table_names(header: str) -> list[str]:
-    section = README.split(header, 1)[1]
+def _table_names(text: str, header: str) -> list[str]:
+    section = text.split(header, 1)[1]
     return re.findall(r"^\| `([a-z_-]+)` \|", section.split("\n## ", 1)[0], re.M)
 
 
-def test_readme_rule_table_is_the_rule_catalogue() -> None:
-    names = _table_names("## The rules")
+def test_rule_table_is_the_rule_catalogue() -> None:
+    names = _table_names(RULES_PAGE, "## The rules at a glance")
     assert names == list(RULES)
     for name in names:
-        row = next(line for line in README.splitlines() if line.startswith(f"| `{name}` |"))
+        row = next(line for line in RULES_PAGE.splitlines() if line.startswith(f"| `{name}` |"))
         assert f"| {RULES[name].severity.label} |" in row
 
 
-def test_readme_kind_table_lists_every_kind() -> None:
-    assert sorted(_table_names("## The requirement format")) == sorted(KIND_NAMES)
+def test_kind_table_lists_every_kind() -> None:
+    assert sorted(_table_names(FORMAT_PAGE, "## At a glance")) == sorted(KIND_NAMES)
+
+
+def test_readme_is_a_front_door() -> None:
+    """The README leads to the docs (about 10,000 characters); every page it links exists."""
+    assert len(README) <= 10_500, len(README)
+    for target in re.findall(r"\]\((docs/[^)#]+)", README):
+        assert (ROOT / target).is_file(), target
 
 
 def test_every_flag_the_readme_names_exists() -> None:
@@ -39,7 +51,7 @@ def test_every_flag_the_readme_names_exists() -> None:
         for option in action._actions:
             known.update(option.option_strings)
     known.update({"--version"})
-    commands = "\n".join(re.findall(r"`reqtool [^`]*`", README))
+    commands = "\n".join(re.findall(r"`reqtool [^`]*`", README + DOCS))
     documented = set(re.findall(r"(?<![\w-])(--[a-z][a-z-]*|-[a-z])\b", commands))
     assert documented <= known, documented - known
 
