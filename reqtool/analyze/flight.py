@@ -19,6 +19,7 @@ from reqtool.analyze.spec import AnalysisSpec
 from reqtool.analyze.wind import WindProfile, build_wind
 from reqtool.load.diagnostics import Position, SourceError
 from reqtool.load.yaml_reader import LoadedYaml
+from reqtool.physics import loop_integrator as li
 from reqtool.physics import pitch_loop as pl
 
 FloatArray = npt.NDArray[np.float64]
@@ -80,17 +81,42 @@ class FlightModel:
         beta_max = math.inf if not saturate else (
             self.beta_max if beta_max_deg is None else beta_max_deg * DEG)
         rate = self.rate_limit if rate_limited else math.inf
-        out = np.empty((self.n_steps + 1 if record else 1, pl.N_OUTPUTS))
-        status, last, mb, me, mr, mc = pl.simulate(
-            self.grid, self.dt, self.n_steps, self.x0, float(wind_factor), beta_max,
-            self.actuator, self.omega, self.zeta, self.delay_steps, rate, self.error_limit,
-            out, record)
-        result = Run(float(wind_factor), beta_max / DEG, int(status), float(self.times[last]),
-                     mb / DEG, me / DEG, mr / DEG, mc / DEG)
+        summary, trace = self.fly(np.array([float(wind_factor)]), np.array([beta_max]),
+                                  np.array([rate]), record=pl.N_OUTPUTS if record else 0)
+        status, last = int(summary[0, li.S_STATUS]), int(summary[0, li.S_LAST])
+        result = Run(float(wind_factor), beta_max / DEG, status, float(self.times[last]),
+                     summary[0, li.S_MAX_BETA] / DEG, summary[0, li.S_MAX_ERROR] / DEG,
+                     summary[0, li.S_MAX_RATE] / DEG, summary[0, li.S_MAX_COMMAND] / DEG)
         if record:
             result.times = self.times[: last + 1]
-            result.series = out[: last + 1]
+            result.series = np.ascontiguousarray(trace[: last + 1, 0])
         return result
+
+    def fly(self, wind_factors: FloatArray, beta_maxes: FloatArray, rate_limits: FloatArray,
+            record: int = 0) -> tuple[FloatArray, FloatArray]:
+        """A batch of flights through the one integrator (``loop_integrator.fly``): the
+        per-flight summary (n, N_SUMMARY) and trace ((n_steps + 1, n, record) columns, or
+        empty for ``record = 0``), SI/rad."""
+        n = wind_factors.size
+        summary = np.empty((n, li.N_SUMMARY))
+        trace = np.empty((self.n_steps + 1 if record else 0, n, record))
+        li.fly(self.grid, np.ascontiguousarray(self.grid[:, pl.WIND]), _ONES, _ZEROS, self.dt, self.n_steps, self.x0,
+               np.ascontiguousarray(wind_factors, dtype=np.float64),
+               np.ascontiguousarray(beta_maxes, dtype=np.float64),
+               np.ascontiguousarray(rate_limits, dtype=np.float64), self.error_limit,
+               self.actuator, self.omega, self.zeta, self.delay_steps, trace, summary)
+        return summary, trace
+
+
+_ONES = np.ones(pl.N_COLUMNS)
+_ZEROS = np.zeros(pl.N_COLUMNS)
+
+
+def _initial_state(actuator: int, theta_ref: float) -> FloatArray:
+    """At rest on the pitch program, α = 0, actuator at zero (``pitch_loop.state_layout``)."""
+    x0 = np.zeros(pl.state_layout(actuator).n_states)
+    x0[pl.THETA] = theta_ref
+    return x0
 
 
 def _interp(times: FloatArray, points: list[float], values: list[float]) -> FloatArray:
@@ -178,7 +204,7 @@ def build_flight(spec: AnalysisSpec, loaded: LoadedYaml, base_dir: Path) -> Flig
     act = spec.actuator
     model = FlightModel(
         times=times, grid=grid, dt=dt, n_steps=n_steps,
-        x0=np.array([0.0, grid[0, pl.THETA_REF], 0.0, 0.0, 0.0, 0.0]),
+        x0=_initial_state(_ACTUATORS[act.model], float(grid[0, pl.THETA_REF])),
         actuator=_ACTUATORS[act.model],
         omega=2 * math.pi * act.bandwidth.value if act.bandwidth is not None else 0.0,
         zeta=act.damping if act.damping is not None else 0.0,

@@ -1,0 +1,325 @@
+"""One fixed-step RK4 integrator for a batch of pitch-loop flights (n flights × states).
+
+Every flight of the tool goes through ``fly``: the six steps fly n = 1 (or the pair of wind
+factors 0 and 1), the campaign flies each sample's superposition pair (factor 0 and 1,
+unsaturated) and, where the loop is not provably linear, its saturated/rate-limited flights.
+The model is ``pitch_loop.loop_rates`` (Eqs. 14-15, Fig. 2, the actuator): nothing of it is
+restated here. The flights of a batch share the coefficient grid and the actuator model;
+each has its own wind factor, β_max and rate limit.
+
+What is exact and what is approximated (classical RK4, step h):
+
+* the loop without delay or ideal-actuator rate limit is integrated continuously at every
+  RK4 stage: global error O(h⁴);
+* a transport delay of d steps (the delay rounded to a whole number of steps) reads the
+  command history at the stage times t - d·h: at step boundaries the stored command, at
+  mid steps the command of the cubic Hermite interpolant of the state (x_k, x_k+1 and their
+  derivatives), so the delayed loop is a delay differential equation solved to O(h⁴); the
+  command before the start is the initial one, held;
+* the ideal actuator's rate limit: each step is first integrated without it; if the nozzle
+  angle would move more than rate_limit·h over the step, the step is redone with β on a ramp
+  at ±rate_limit, until the ramp meets the command. Switching happens at step boundaries
+  (an O(h) error in when the limit starts and stops acting); a limit that never acts
+  changes nothing, to the last bit;
+* the lagged actuators' rate limit and β_max act inside the rates (continuous clips).
+
+A grid row is scaled as it is read, ``grid[r, c]·scale[c] + offset[c]``, with the wind
+column read from ``wind[r]`` instead (the campaign's dispersions and drawn wind profiles), so
+a dispersed grid is never copied.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from reqtool.physics.pitch_loop import (
+    ACT_1,
+    ACT_2,
+    ACTUATOR_IDEAL,
+    N_OUTPUTS,
+    OUT_ALPHA,
+    OUT_BETA,
+    OUT_BETA_CMD,
+    OUT_ERROR,
+    OUT_Q,
+    OUT_THETA,
+    OUT_W,
+    OUT_WIND,
+    STATUS_BLOW_UP,
+    STATUS_LOST_CONTROL,
+    STATUS_OK,
+    THETA,
+    THETA_REF,
+    WIND,
+    FloatArray,
+    Q,
+    U,
+    W,
+    clip,
+    controller_command,
+    loop_rates,
+)
+
+# A state beyond this magnitude (SI units, rad) is treated as numerical blow-up.
+BLOW_UP_BOUND = 1.0e9
+# So is a nozzle command + actuator state above RUNAWAY_FLOOR (rad) that grows more than
+# RUNAWAY_RATIO-fold per step on two consecutive steps: what an integration step outside
+# RK4's stability region does (beyond any rigid-body pitch loop).
+RUNAWAY_FLOOR = 1.0e-2
+RUNAWAY_RATIO = 3.0
+
+# Columns of the per-flight summary.
+(S_STATUS, S_LAST, S_MAX_BETA, S_MAX_ERROR, S_MAX_RATE, S_MAX_COMMAND,
+ S_MAX_ACTUATOR_RATE) = range(7)
+N_SUMMARY = 7
+# Columns of a compact trace (3 columns): β, θ - θ_ref and dβ/dt (the lagged actuator's
+# rate state/derivative; backward differences for the ideal one). A full trace has the
+# N_OUTPUTS columns of pitch_loop.OUTPUT_NAMES.
+TRACE_BETA, TRACE_ERROR, TRACE_RATE = range(3)
+N_TRACE = 3
+
+
+@njit(cache=True, inline="always")
+def _row(grid: FloatArray, wind: FloatArray, r: int, scale: FloatArray, offset: FloatArray,
+         out: FloatArray) -> None:
+    for c in range(grid.shape[1]):
+        value = wind[r] if c == WIND else grid[r, c]
+        out[c] = value * scale[c] + offset[c]
+
+
+@njit(cache=True, inline="always")
+def _stage(x: FloatArray, row: FloatArray, wind_factor: float, given: bool, command: float,
+           beta_max: float, rate_limit: float, actuator: int, omega: float, zeta: float,
+           dx: FloatArray) -> float:
+    """One rates evaluation; the command is the controller's (or ``command`` if given)."""
+    u = command if given else controller_command(x, row)
+    return loop_rates(x, row, wind_factor, u, beta_max, rate_limit, actuator, omega, zeta, dx)
+
+
+@njit(cache=True)
+def _rk4(x: FloatArray, r0: FloatArray, r1: FloatArray, r2: FloatArray, wind_factor: float,
+         given: bool, u1: float, u2: float, u3: float, u4: float, beta_max: float,
+         rate_limit: float, actuator: int, omega: float, zeta: float, dt: float,
+         k1: FloatArray, k2: FloatArray, k3: FloatArray, k4: FloatArray, xs: FloatArray,
+         x_new: FloatArray) -> float:
+    """x_new = one RK4 step from x; k1 is computed here. Returns β at the step start."""
+    n = x.size
+    half = 0.5 * dt
+    beta = _stage(x, r0, wind_factor, given, u1, beta_max, rate_limit, actuator, omega, zeta,
+                  k1)
+    for j in range(n):
+        xs[j] = x[j] + half * k1[j]
+    _stage(xs, r1, wind_factor, given, u2, beta_max, rate_limit, actuator, omega, zeta, k2)
+    for j in range(n):
+        xs[j] = x[j] + half * k2[j]
+    _stage(xs, r1, wind_factor, given, u3, beta_max, rate_limit, actuator, omega, zeta, k3)
+    for j in range(n):
+        xs[j] = x[j] + dt * k3[j]
+    _stage(xs, r2, wind_factor, given, u4, beta_max, rate_limit, actuator, omega, zeta, k4)
+    sixth = dt / 6.0
+    for j in range(n):
+        x_new[j] = x[j] + sixth * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+    return beta
+
+
+@njit(cache=True)
+def fly(grid: FloatArray, wind: FloatArray, scale: FloatArray, offset: FloatArray, dt: float,
+        n_steps: int, x0: FloatArray, wind_factors: FloatArray, beta_maxes: FloatArray,
+        rate_limits: FloatArray, error_limit: float, actuator: int, omega: float,
+        zeta: float, delay_steps: int, trace: FloatArray, summary: FloatArray) -> int:
+    """Integrate len(wind_factors) flights of the closed loop over ``n_steps`` steps of ``dt``.
+
+    ``grid`` is the (2·n_steps + 1, 15) coefficient grid on the half-step times (row 2k is
+    step k's start), read as described in the module docstring; its wind profile (unit
+    factor) times each flight's ``wind_factors[i]`` is the wind. ``beta_maxes[i]`` (rad)
+    saturates the nozzle, ``rate_limits[i]`` (rad/s) limits its rate (``inf`` for none).
+    ``x0`` is the initial state, its w relative to the air (α(t0) = x0[W]/u).
+
+    A flight stops early when |θ - θ_ref| exceeds ``error_limit`` (rad), the loss of
+    control, or on numerical blow-up: a state not finite or beyond ``BLOW_UP_BOUND``, or
+    the runaway growth described at ``RUNAWAY_RATIO`` (checked first). The others go on.
+
+    ``trace`` (n_steps + 1, n, N_TRACE or N_OUTPUTS) receives per step boundary a compact
+    or a full record of every flight (a (0, n, 0) array records nothing); ``summary``
+    (n, N_SUMMARY) the per-flight status, last step index, max |β|, max |θ - θ_ref|, max
+    |dβ/dt| (backward differences), max |command at the actuator| and max actuator rate
+    (the lagged actuator's rate at step boundaries; the differences for the ideal one).
+    Returns the last step index any flight reached.
+    """
+    n = wind_factors.size
+    ns = x0.size
+    compact = trace.shape[2] == 3
+    record = trace.shape[0] > 0
+    x = np.empty((n, ns))
+    x_new = np.empty(ns)
+    x_prev = np.zeros((n, ns))
+    f_prev = np.zeros((n, ns))
+    k1 = np.empty(ns)
+    k2 = np.empty(ns)
+    k3 = np.empty(ns)
+    k4 = np.empty(ns)
+    xs = np.empty(ns)
+    r0 = np.empty(grid.shape[1])
+    r1 = np.empty(grid.shape[1])
+    r2 = np.empty(grid.shape[1])
+    r1_prev = np.empty(grid.shape[1])
+    delayed = delay_steps > 0
+    history = np.zeros((n, n_steps + 2, 2)) if delayed else np.zeros((n, 1, 2))
+    active = np.ones(n, dtype=np.bool_)
+    tracking = np.ones(n, dtype=np.bool_)
+    ramp = np.zeros(n)  # ideal actuator, rate-limited: β while on the ramp
+    previous_beta = np.zeros(n)
+    size_1 = np.zeros(n)
+    growth = np.zeros(n, dtype=np.int64)
+    _row(grid, wind, 0, scale, offset, r0)
+    for i in range(n):
+        for j in range(ns):
+            x[i, j] = x0[j]
+        x[i, W] += wind_factors[i] * r0[WIND]
+        for c in range(N_SUMMARY):
+            summary[i, c] = 0.0
+        summary[i, S_LAST] = n_steps
+    last_any = 0
+    remaining = n
+    for step in range(n_steps + 1):
+        if remaining == 0:
+            break
+        last_any = step
+        _row(grid, wind, 2 * step, scale, offset, r0)
+        if step < n_steps:
+            _row(grid, wind, 2 * step + 1, scale, offset, r1)
+            _row(grid, wind, 2 * step + 2, scale, offset, r2)
+        for i in range(n):
+            if not active[i]:
+                continue
+            xi = x[i]
+            bm = beta_maxes[i]
+            rl = rate_limits[i]
+            wf = wind_factors[i]
+            cmd_now = controller_command(xi, r0)
+            u1 = cmd_now
+            u2 = 0.0
+            u3 = 0.0
+            u4 = 0.0
+            if delayed:
+                history[i, step, 0] = cmd_now
+                if step > 0:  # the command at the previous mid step, from the Hermite cubic
+                    loop_rates(xi, r0, wf, _delayed(history, i, step, 0, delay_steps),
+                               bm, rl, actuator, omega, zeta, k1)
+                    for j in range(ns):
+                        xs[j] = (0.5 * (x_prev[i, j] + xi[j])
+                                 + 0.125 * dt * (f_prev[i, j] - k1[j]))
+                    history[i, step - 1, 1] = controller_command(xs, r1_prev)
+                u1 = _delayed(history, i, step, 0, delay_steps)
+                u2 = _delayed(history, i, step, 1, delay_steps)
+                u3 = u2
+                u4 = _delayed(history, i, step + 1, 0, delay_steps)
+            finishing = step == n_steps
+            ideal_limited = actuator == ACTUATOR_IDEAL and math.isfinite(rl)
+            if finishing:
+                if ideal_limited and not tracking[i]:
+                    beta = loop_rates(xi, r0, wf, ramp[i], bm, rl, actuator, omega, zeta, k1)
+                else:
+                    beta = _stage(xi, r0, wf, delayed, u1, bm, rl, actuator, omega, zeta, k1)
+            else:
+                beta = math.nan
+                target = 0.0
+                if not (ideal_limited and not tracking[i]):
+                    beta = _rk4(xi, r0, r1, r2, wf, delayed, u1, u2, u3, u4, bm, rl, actuator,
+                                omega, zeta, dt, k1, k2, k3, k4, xs, x_new)
+                    if ideal_limited:  # would β move faster than the limit over this step?
+                        target = clip(u4 if delayed else controller_command(x_new, r2), bm)
+                        if abs(target - beta) > rl * dt:
+                            tracking[i] = False
+                            ramp[i] = beta
+                else:
+                    target = clip(u1, bm)
+                if ideal_limited and not tracking[i]:  # the step on the ramp
+                    start = ramp[i]
+                    s = 1.0 if target > start else (-1.0 if target < start else 0.0)
+                    middle = start + s * rl * 0.5 * dt
+                    beta = _rk4(xi, r0, r1, r2, wf, True, start, middle, middle,
+                                start + s * rl * dt, bm, rl, actuator, omega, zeta, dt, k1, k2,
+                                k3, k4, xs, x_new)
+                    ramp[i] = start + s * rl * dt
+                    after = clip(u4 if delayed else controller_command(x_new, r2), bm)
+                    if s * (ramp[i] - after) >= 0.0:  # the ramp has met the command
+                        tracking[i] = True
+            error = xi[THETA] - r0[THETA_REF]
+            command_in = u1
+            if actuator == ACTUATOR_IDEAL:
+                actuator_rate = abs(beta - previous_beta[i]) / dt if step > 0 else 0.0
+                signed_rate = (beta - previous_beta[i]) / dt if step > 0 else 0.0
+            else:
+                signed_rate = k1[ACT_1]
+                actuator_rate = abs(signed_rate)
+            s_row = summary[i]
+            s_row[S_MAX_BETA] = max(s_row[S_MAX_BETA], abs(beta))
+            s_row[S_MAX_ERROR] = max(s_row[S_MAX_ERROR], abs(error))
+            s_row[S_MAX_COMMAND] = max(s_row[S_MAX_COMMAND], abs(command_in))
+            s_row[S_MAX_ACTUATOR_RATE] = max(s_row[S_MAX_ACTUATOR_RATE], actuator_rate)
+            if step > 0:
+                s_row[S_MAX_RATE] = max(s_row[S_MAX_RATE], abs(beta - previous_beta[i]) / dt)
+            previous_beta[i] = beta
+            if record:
+                t_row = trace[step, i]
+                if compact:
+                    t_row[TRACE_BETA] = beta
+                    t_row[TRACE_ERROR] = error
+                    t_row[TRACE_RATE] = signed_rate
+                else:
+                    t_row[OUT_BETA] = beta
+                    t_row[OUT_BETA_CMD] = command_in
+                    t_row[OUT_THETA] = xi[THETA]
+                    t_row[OUT_Q] = xi[Q]
+                    t_row[OUT_W] = xi[W]
+                    t_row[OUT_ERROR] = error
+                    t_row[OUT_ALPHA] = (xi[W] - wf * r0[WIND]) / r0[U]
+                    t_row[OUT_WIND] = wf * r0[WIND]
+            finite = math.isfinite(beta)
+            for j in range(ns):
+                if not abs(xi[j]) < BLOW_UP_BOUND:  # also catches NaN
+                    finite = False
+            size = abs(cmd_now)
+            if ns > ACT_1:
+                size += abs(xi[ACT_1])
+            if ns > ACT_2:
+                size += dt * abs(xi[ACT_2])
+            if size > RUNAWAY_FLOOR and size > RUNAWAY_RATIO * size_1[i]:
+                growth[i] += 1
+            else:
+                growth[i] = 0
+            size_1[i] = size
+            status = STATUS_OK
+            if not finite or growth[i] >= 2:
+                status = STATUS_BLOW_UP
+            elif abs(error) > error_limit:
+                status = STATUS_LOST_CONTROL
+            if status != STATUS_OK or finishing:
+                s_row[S_STATUS] = status
+                s_row[S_LAST] = step
+                active[i] = False
+                remaining -= 1
+                continue
+            for j in range(ns):
+                x_prev[i, j] = xi[j]
+                f_prev[i, j] = k1[j]
+                xi[j] = x_new[j]
+        for c in range(grid.shape[1]):
+            r1_prev[c] = r1[c]
+    return last_any
+
+
+@njit(cache=True, inline="always")
+def _delayed(history: FloatArray, i: int, index: int, part: int, delay_steps: int) -> float:
+    """The command d steps before boundary (part 0) or mid step (part 1) ``index``; before
+    the start, the initial command."""
+    source = index - delay_steps
+    if source < 0:
+        value: float = history[i, 0, 0]
+        return value
+    value = history[i, source, part]
+    return value
