@@ -177,6 +177,7 @@ class SampleInputs:
     omegas: FloatArray  # rad/s
     zetas: FloatArray
     delays: npt.NDArray[np.int64]  # steps
+    rate_limits: FloatArray  # rad/s, inf for none
     profiles: IntArray  # the wind profile (row of plan.winds) each run flies
     shown: dict[str, FloatArray]
 
@@ -197,7 +198,8 @@ def sample_inputs(plan: CampaignPlan, start: int, stop: int) -> SampleInputs:
                "actuator.beta_max": np.full(n, model.beta_max / DEG),
                "actuator.bandwidth": np.full(n, model.omega / (2 * math.pi)),
                "actuator.damping": np.full(n, model.zeta),
-               "actuator.delay": np.full(n, model.delay_steps * model.dt)}
+               "actuator.delay": np.full(n, model.delay_steps * model.dt),
+               "actuator.rate_limit": np.full(n, model.rate_limit / DEG)}
     for j, p in enumerate(plan.parameters):
         if p.column is None:
             scalars[p.name] = apply_scalar(p, deltas[:, j])
@@ -213,6 +215,7 @@ def sample_inputs(plan: CampaignPlan, start: int, stop: int) -> SampleInputs:
         omegas=scalars["actuator.bandwidth"] * 2 * math.pi,
         zetas=scalars["actuator.damping"],
         delays=np.round(scalars["actuator.delay"] / model.dt).astype(np.int64),
+        rate_limits=np.ascontiguousarray(scalars["actuator.rate_limit"] * DEG),
         profiles=profiles, shown=shown)
 
 
@@ -221,11 +224,14 @@ def evaluate_samples(plan: CampaignPlan, start: int, stop: int,
     """Raw kernel results (stop - start, campaign_kernel.N_RESULTS), SI/rad."""
     model = plan.model
     inputs = sample_inputs(plan, start, stop)
-    results = np.empty((stop - start, ck.N_RESULTS))
-    ck.campaign_batch(model.grid, inputs.columns, inputs.scales, inputs.offsets, model.dt,
-                      model.n_steps, model.x0, inputs.wind_factors, inputs.beta_maxes,
-                      model.actuator, inputs.omegas, inputs.zetas, inputs.delays,
-                      model.error_limit, results, winds=plan.winds, profiles=inputs.profiles)
+    samples = ck.Samples(
+        grid=model.grid, winds=plan.winds, profiles=inputs.profiles, columns=inputs.columns,
+        scales=inputs.scales, offsets=inputs.offsets, dt=model.dt, n_steps=model.n_steps,
+        x0=model.x0, wind_factors=inputs.wind_factors, beta_maxes=inputs.beta_maxes,
+        rate_limits=inputs.rate_limits, actuator=model.actuator, omegas=inputs.omegas,
+        zetas=inputs.zetas, delays=inputs.delays, error_limit=model.error_limit,
+        search=model.search)
+    results = ck.evaluate(samples)
     return results, inputs
 
 
@@ -340,7 +346,7 @@ def case_model(plan: CampaignPlan, index: int) -> tuple[FlightModel, float, dict
     model = dataclasses.replace(
         plan.model, grid=grid, beta_max=float(inputs.beta_maxes[0]),
         omega=float(inputs.omegas[0]), zeta=float(inputs.zetas[0]),
-        delay_steps=int(inputs.delays[0]),
+        delay_steps=int(inputs.delays[0]), rate_limit=float(inputs.rate_limits[0]),
         wind=plan.profiles[profile] if plan.has_profiles else plan.model.wind)
     shown = {name: float(values[0]) for name, values in inputs.shown.items()}
     return model, float(inputs.wind_factors[0]), shown

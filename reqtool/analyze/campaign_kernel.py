@@ -1,193 +1,215 @@
-"""The campaign's batched kernel: every sample of a chunk, its own grid, all cores.
+"""The campaign's batched evaluation: every sample of a chunk, its own grid, all cores.
 
-Per sample (numba ``prange``): fly the loop without saturation, loss of control or rate
-limit at wind factor 0 and 1 in one pass (``dual_flight.simulate_dual_wind``: the two
-flights share every grid read, and the sample's scale/offset of the dispersed columns is
-applied to each row as it is read, with the wind column taken from the sample's wind
-profile, one of the campaign's pre-interpolated profiles, so the shared grid is never
-copied), recording β(t) and the attitude error of both. The values are those of two
-``pitch_loop.simulate`` flights on the copied, scaled grid (its wind column replaced by the
-profile), to the last bit. Work arrays are allocated once per thread and chunk,
-outside the parallel loop.
+Every flight goes through the one integrator, ``loop_integrator.fly``, on the shared grid
+read with the sample's scale/offset of the dispersed columns and its drawn wind profile (the
+grid is never copied). Per sample:
 
-Unsaturated, the loop is linear in the wind factor (Eqs. 14-15, PI + rate law, linear
-actuator, delay; RK4 of an affine system is affine), so for any factor f
+1. the superposition pair (factor 0 and 1, no saturation, no rate limit) in one batch of
+   two (numba ``prange`` over samples), and from it ``superposition.superpose``: the critical
+   factor f*, ω_SR at f*, and at the sample's own factor f_s the demand max |β|, max |dβ/dt|
+   and max |θ - θ_ref|;
+2. where that is exact it is the result: the flown values at f_s when β stays below β_max, the error below the limit and the
+   rate limit cannot act for f in [0, f_s] (then the saturated, rate-limited flight is the
+   linear one);
+3. otherwise flights, all samples needing one in one parallel batch: the saturated and
+   rate-limited flight at f_s (loss of control, flown values); the unsaturated
+   rate-limited one at f_s for the demand.
 
-    β(t; f) = β_0(t) + f·(β_1(t) - β_0(t))      (and likewise the attitude error)
+The critical factor and ω_SR are those of the nozzle angle flown without saturation and
+without rate limit (the requirement the actuator must meet, not what a given limit allows),
+so they are always the superposition's, exact. ``critical_by_search`` gives the critical
+factor flown with the rate limit (the six steps' "with the rate limit" line) by the six
+steps' bracketing search (``factor_search.first_crossings``), for any batch of samples.
 
-exactly, up to rounding. That gives, from the two flights and without any search:
-
-* the **critical wind factor** f* (step 4): the smallest f at which |β(t; f)| reaches β_max
-  at some t, i.e. min over t of (±β_max - β_0)/(β_1 - β_0) on the side β moves to; until it
-  touches β_max the saturated flight is the unsaturated one, so this is exactly what the
-  six steps' scan and bisection bracket to their resolution;
-* the **required slew rate** (step 5): max |dβ/dt| (backward differences) at f*;
-* at the sample's own wind factor f_s: max |β| without saturation (the demand), and, when
-  that demand stays below β_max and the error below the limit, the flown max |dβ/dt|, max
-  attitude error and "control holds". Otherwise (saturation, loss of control, or a linear
-  flight that blew up) a third, saturated flight at f_s gives them exactly (on a scaled
-  copy of the grid in the thread's work array: the only copy, and only then).
+A pair that blows up (a step too coarse for a dispersed sample) makes the sample a
+``STATUS_BLOW_UP``: it is counted and none of its values is used.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
-from numba import get_num_threads, njit, prange
-from numba.np.ufunc.parallel import get_thread_id  # numba.get_thread_id, not in numba.__all__
+from numba import njit, prange
 
-from reqtool.physics import dual_flight as df
+from reqtool.analyze.factor_search import first_crossings
+from reqtool.physics import loop_integrator as li
 from reqtool.physics import pitch_loop as pl
+from reqtool.physics import superposition as sp
 
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.int64]
+BoolArray = npt.NDArray[np.bool_]
 
 # Columns of the per-sample result.
 (R_STATUS, R_MAX_BETA, R_FLOWN_MAX_BETA, R_CRITICAL, R_REQUIRED_RATE, R_FLOWN_RATE,
  R_FLOWN_ERROR, R_LINEAR_OK) = range(8)
 N_RESULTS = 8
+SATURATION_TOLERANCE = 1e-9  # |β| ≥ β_max·(1 - this) counts as reaching β_max
 
 _INF = math.inf
 
 
-@njit(cache=True)
-def _scaled_grid(grid: FloatArray, wind: FloatArray, scale: FloatArray, offset: FloatArray,
-                 g: FloatArray) -> None:
-    """``g`` = the sample's grid: every column c is grid[:, c]·scale[c] + offset[c], with
-    the wind column's values taken from ``wind`` (the sample's profile)."""
-    for r in range(grid.shape[0]):
-        for c in range(grid.shape[1]):
-            value = wind[r] if c == pl.WIND else grid[r, c]
-            g[r, c] = value * scale[c] + offset[c]
+@dataclass(frozen=True, slots=True)
+class Samples:
+    """A chunk's samples as the kernels read them (SI/rad; one entry per sample)."""
+
+    grid: FloatArray
+    winds: FloatArray  # (K, grid rows)
+    profiles: IntArray
+    columns: IntArray
+    scales: FloatArray  # (n, len(columns))
+    offsets: FloatArray
+    dt: float
+    n_steps: int
+    x0: FloatArray
+    wind_factors: FloatArray
+    beta_maxes: FloatArray
+    rate_limits: FloatArray
+    actuator: int
+    omegas: FloatArray
+    zetas: FloatArray
+    delays: IntArray
+    error_limit: float
+    search: tuple[float, float, float, float]  # min, max, scan step, resolution
 
 
-@njit(cache=True)
-def _sample(grid: FloatArray, wind: FloatArray, columns: IntArray, scales: FloatArray,
-            offsets: FloatArray, dt: float, n_steps: int, x0: FloatArray, wind_factor: float,
-            beta_max: float, actuator: int, omega: float, zeta: float, delay_steps: int,
-            error_limit: float, result: FloatArray, scale: FloatArray, offset: FloatArray,
-            history: FloatArray, trace: FloatArray, g: FloatArray) -> None:
-    """One sample. ``scale`` … ``g`` are the calling thread's scratch, overwritten."""
-    scale[:] = 1.0
-    offset[:] = 0.0
+@njit(cache=True, inline="always")
+def _scaling(columns: IntArray, scales: FloatArray, offsets: FloatArray,
+             ) -> tuple[FloatArray, FloatArray]:
+    scale = np.ones(pl.N_COLUMNS)
+    offset = np.zeros(pl.N_COLUMNS)
     for j in range(columns.size):  # the columns are distinct (one per dispersed input)
         scale[columns[j]] = scales[j]
         offset[columns[j]] = offsets[j]
-    st0, st1, last = df.simulate_dual_wind(grid, wind, scale, offset, dt, n_steps, x0,
-                                           actuator, omega, zeta, delay_steps, history,
-                                           trace)
-    critical = _INF
-    for k in range(last + 1):
-        b0 = trace[k, df.DUAL_BETA_0]
-        bw = trace[k, df.DUAL_BETA_1] - b0
-        if abs(b0) >= beta_max:
-            critical = 0.0
-            break
-        if bw > 0.0:
-            f = (beta_max - b0) / bw
-        elif bw < 0.0:
-            f = (-beta_max - b0) / bw
-        else:
-            continue
-        if f < critical:
-            critical = f
-    fs = wind_factor
-    max_beta = 0.0
-    max_error = 0.0
-    rate_fs = 0.0
-    rate_critical = 0.0 if math.isfinite(critical) else math.nan
-    for k in range(last + 1):
-        b0 = trace[k, df.DUAL_BETA_0]
-        bw = trace[k, df.DUAL_BETA_1] - b0
-        beta = b0 + fs * bw
-        if abs(beta) > max_beta:
-            max_beta = abs(beta)
-        e0 = trace[k, df.DUAL_ERROR_0]
-        error = e0 + fs * (trace[k, df.DUAL_ERROR_1] - e0)
-        if abs(error) > max_error:
-            max_error = abs(error)
-        if k > 0:
-            p0 = trace[k - 1, df.DUAL_BETA_0]
-            pw = trace[k - 1, df.DUAL_BETA_1] - p0
-            rate = abs(beta - (p0 + fs * pw)) / dt
-            if rate > rate_fs:
-                rate_fs = rate
-            if math.isfinite(critical):
-                rate = abs((b0 + critical * bw) - (p0 + critical * pw)) / dt
-                if rate > rate_critical:
-                    rate_critical = rate
-    linear_ok = st0 == pl.STATUS_OK and st1 == pl.STATUS_OK
-    result[R_MAX_BETA] = max_beta
-    result[R_CRITICAL] = critical
-    result[R_REQUIRED_RATE] = rate_critical
-    result[R_LINEAR_OK] = 1.0 if linear_ok else 0.0
-    if linear_ok and max_beta < beta_max * (1.0 - 1e-9) and max_error <= error_limit:
-        result[R_STATUS] = pl.STATUS_OK
-        result[R_FLOWN_MAX_BETA] = max_beta
-        result[R_FLOWN_RATE] = rate_fs
-        result[R_FLOWN_ERROR] = max_error
-        return
-    _scaled_grid(grid, wind, scale, offset, g)
-    status, _, mb, me, mr, _ = pl.simulate(g, dt, n_steps, x0, fs, beta_max, actuator, omega,
-                                           zeta, delay_steps, _INF, error_limit, trace,
-                                           False)
-    result[R_STATUS] = status
-    result[R_FLOWN_MAX_BETA] = mb
-    result[R_FLOWN_RATE] = mr
-    result[R_FLOWN_ERROR] = me
+    return scale, offset
 
 
 @njit(cache=True, parallel=True)
-def _campaign_batch(grid: FloatArray, winds: FloatArray, profiles: IntArray,
-                    columns: IntArray, scales: FloatArray, offsets: FloatArray, dt: float,
-                    n_steps: int, x0: FloatArray, wind_factors: FloatArray,
-                    beta_maxes: FloatArray, actuator: int, omegas: FloatArray,
-                    zetas: FloatArray, delays: IntArray, error_limit: float,
-                    results: FloatArray, threads: int) -> None:
-    n = wind_factors.size
-    max_delay = 0
-    for i in range(n):
-        max_delay = max(max_delay, delays[i])
-    # One set of work arrays per thread (numba.get_thread_id() < threads), none in the loop.
-    scale = np.empty((threads, pl.N_COLUMNS))
-    offset = np.empty((threads, pl.N_COLUMNS))
-    history = np.zeros((threads, 2, max_delay + 1))
-    trace = np.empty((threads, n_steps + 1, df.N_DUAL))
-    g = np.empty((threads, grid.shape[0], grid.shape[1]))  # pages touched only if needed
-    for i in prange(n):
-        t = get_thread_id()  # type: ignore[no-untyped-call]
-        _sample(grid, winds[profiles[i]], columns, scales[i], offsets[i], dt, n_steps, x0,
-                wind_factors[i], beta_maxes[i], actuator, omegas[i], zetas[i], delays[i],
-                error_limit, results[i], scale[t], offset[t], history[t], trace[t], g[t])
+def _pairs(grid: FloatArray, winds: FloatArray, profiles: IntArray, columns: IntArray,
+           scales: FloatArray, offsets: FloatArray, dt: float, n_steps: int, x0: FloatArray,
+           wind_factors: FloatArray, beta_maxes: FloatArray, actuator: int,
+           omegas: FloatArray, zetas: FloatArray, delays: IntArray, pair_ok: FloatArray,
+           superposed: FloatArray) -> None:
+    for i in prange(wind_factors.size):
+        scale, offset = _scaling(columns, scales[i], offsets[i])
+        trace = np.empty((n_steps + 1, 2, li.N_TRACE))
+        summary = np.empty((2, li.N_SUMMARY))
+        factors = np.array([0.0, 1.0])
+        free = np.array([_INF, _INF])
+        li.fly(grid, winds[profiles[i]], scale, offset, dt, n_steps, x0, factors, free, free,
+               _INF, actuator, omegas[i], zetas[i], delays[i], trace, summary)
+        ok = (summary[0, li.S_STATUS] == pl.STATUS_OK
+              and summary[1, li.S_STATUS] == pl.STATUS_OK)
+        pair_ok[i] = 1.0 if ok else 0.0
+        last = int(min(summary[0, li.S_LAST], summary[1, li.S_LAST]))
+        sp.superpose(trace, last, dt, beta_maxes[i], wind_factors[i], superposed[i])
 
 
-def campaign_batch(grid: FloatArray, columns: IntArray, scales: FloatArray,
-                   offsets: FloatArray, dt: float, n_steps: int, x0: FloatArray,
-                   wind_factors: FloatArray, beta_maxes: FloatArray, actuator: int,
-                   omegas: FloatArray, zetas: FloatArray, delays: IntArray,
-                   error_limit: float, results: FloatArray, *,
-                   winds: FloatArray | None = None, profiles: IntArray | None = None,
-                   ) -> None:
-    """Evaluate every sample: ``scales``/``offsets`` are (n, len(columns)) for the grid
-    columns listed in ``columns``; scalars per sample; ``results`` (n, N_RESULTS), SI/rad.
-    ``winds`` (K, grid rows) are the candidate wind profiles (unit factor, on the grid's
-    half steps) and ``profiles`` (n) the one each sample flies, which replaces the grid's
-    wind column; by default every sample flies the grid's own.
+@njit(cache=True, parallel=True)
+def _flights(grid: FloatArray, winds: FloatArray, profiles: IntArray, columns: IntArray,
+             scales: FloatArray, offsets: FloatArray, dt: float, n_steps: int,
+             x0: FloatArray, which: IntArray, factors: FloatArray, beta_maxes: FloatArray,
+             rate_limits: FloatArray, error_limit: float, actuator: int, omegas: FloatArray,
+             zetas: FloatArray, delays: IntArray, summaries: FloatArray) -> None:
+    """Flight k of sample ``which[k]`` at ``factors[k]``, ``beta_maxes[k]``, ``rate_limits[k]``."""
+    for k in prange(which.size):
+        i = which[k]
+        scale, offset = _scaling(columns, scales[i], offsets[i])
+        trace = np.empty((0, 1, 0))
+        li.fly(grid, winds[profiles[i]], scale, offset, dt, n_steps, x0, factors[k:k + 1],
+               beta_maxes[k:k + 1], rate_limits[k:k + 1], error_limit, actuator, omegas[i],
+               zetas[i], delays[i], trace, summaries[k:k + 1])
 
-    Runs on numba's current thread count (``get_num_threads()`` is read here, not in the
-    compiled loop, which would keep numba from caching it on disk)."""
-    n = wind_factors.size
-    if winds is None:
-        winds = np.ascontiguousarray(grid[:, pl.WIND]).reshape(1, grid.shape[0])
-    if profiles is None:
-        profiles = np.zeros(n, dtype=np.int64)
-    if winds.ndim != 2 or winds.shape[1] != grid.shape[0] or profiles.shape != (n,):
-        raise ValueError("winds must be (K, grid rows) and profiles one index per sample")
-    if n and (profiles.min() < 0 or profiles.max() >= winds.shape[0]):
-        raise ValueError("a profile index is outside the candidate winds")
-    _campaign_batch(grid, np.ascontiguousarray(winds, dtype=np.float64),
-                    np.ascontiguousarray(profiles, dtype=np.int64), columns, scales, offsets,
-                    dt, n_steps, x0, wind_factors, beta_maxes, actuator, omegas, zetas,
-                    delays, error_limit, results, get_num_threads())
+
+def fly_samples(s: Samples, which: IntArray, factors: FloatArray, beta_maxes: FloatArray,
+                rate_limits: FloatArray) -> FloatArray:
+    """One flight per entry (sample ``which[k]``), in parallel: (len(which), N_SUMMARY)."""
+    summaries = np.empty((which.size, li.N_SUMMARY))
+    if which.size:
+        _flights(s.grid, s.winds, s.profiles, s.columns, s.scales, s.offsets, s.dt, s.n_steps,
+                 s.x0, np.ascontiguousarray(which, dtype=np.int64),
+                 np.ascontiguousarray(factors, dtype=np.float64),
+                 np.ascontiguousarray(beta_maxes, dtype=np.float64),
+                 np.ascontiguousarray(rate_limits, dtype=np.float64), s.error_limit,
+                 s.actuator, s.omegas, s.zetas, s.delays, summaries)
+    return summaries
+
+
+def superposed_pairs(s: Samples) -> tuple[BoolArray, FloatArray]:
+    """Whether each sample's pair flew without blowing up, and its ``superpose`` values."""
+    n = s.wind_factors.size
+    pair_ok = np.empty(n)
+    superposed = np.empty((n, sp.N_SUPERPOSED))
+    if n:
+        _pairs(s.grid, s.winds, s.profiles, s.columns, s.scales, s.offsets, s.dt, s.n_steps,
+               s.x0, s.wind_factors, s.beta_maxes, s.actuator, s.omegas, s.zetas, s.delays,
+               pair_ok, superposed)
+    return pair_ok == 1.0, superposed
+
+
+def critical_by_search(s: Samples, which: IntArray) -> tuple[FloatArray, FloatArray, BoolArray]:
+    """The critical factor of samples ``which`` flown unsaturated with their rate limit
+    (bracketing search, upper end), ω_SR there, and whether a flight blew up."""
+    blew = np.zeros(which.size, dtype=bool)
+    position = {int(sample): k for k, sample in enumerate(which)}
+
+    def reaches(samples: IntArray, factors: FloatArray) -> BoolArray:
+        summary = fly_samples(s, samples, factors, np.full(samples.size, _INF),
+                              s.rate_limits[samples])
+        failed = summary[:, li.S_STATUS] == pl.STATUS_BLOW_UP
+        for sample in samples[failed]:
+            blew[position[int(sample)]] = True
+        limit = s.beta_maxes[samples] * (1 - SATURATION_TOLERANCE)
+        return np.asarray((summary[:, li.S_MAX_BETA] >= limit) | failed, dtype=bool)
+
+    low, high, scan, resolution = s.search
+    _, hi = first_crossings(reaches, which, low, high, scan, resolution)
+    rate = np.full(which.size, math.nan)
+    found = np.flatnonzero(np.isfinite(hi) & ~blew)
+    if found.size:
+        summary = fly_samples(s, which[found], hi[found], np.full(found.size, _INF),
+                              s.rate_limits[which[found]])
+        rate[found] = summary[:, li.S_MAX_RATE]
+    critical = np.where(np.isfinite(hi), hi, _INF)
+    return critical, rate, blew
+
+
+def evaluate(s: Samples) -> FloatArray:
+    """Every sample's results (n, N_RESULTS), SI/rad (see the module docstring)."""
+    n = s.wind_factors.size
+    results = np.full((n, N_RESULTS), math.nan)
+    pair_ok, sup = superposed_pairs(s)
+    limits = s.rate_limits
+    results[:, R_STATUS] = pl.STATUS_OK
+    results[:, R_CRITICAL] = sup[:, sp.P_CRITICAL]
+    results[:, R_REQUIRED_RATE] = sup[:, sp.P_CRITICAL_RATE]
+    results[:, R_MAX_BETA] = sup[:, sp.P_DEMAND]
+    quiet_fs = sup[:, sp.P_ACTUATOR_RATE] <= limits
+    linear_fs = (pair_ok & quiet_fs
+                 & (sup[:, sp.P_DEMAND] < s.beta_maxes * (1 - SATURATION_TOLERANCE))
+                 & (sup[:, sp.P_ERROR] <= s.error_limit))
+    results[:, R_LINEAR_OK] = linear_fs
+    results[linear_fs, R_FLOWN_MAX_BETA] = sup[linear_fs, sp.P_DEMAND]
+    results[linear_fs, R_FLOWN_RATE] = sup[linear_fs, sp.P_RATE]
+    results[linear_fs, R_FLOWN_ERROR] = sup[linear_fs, sp.P_ERROR]
+    blew = ~pair_ok
+    flown = np.flatnonzero(pair_ok & ~linear_fs)
+    summary = fly_samples(s, flown, s.wind_factors[flown], s.beta_maxes[flown],
+                          limits[flown])
+    results[flown, R_STATUS] = summary[:, li.S_STATUS]
+    results[flown, R_FLOWN_MAX_BETA] = summary[:, li.S_MAX_BETA]
+    results[flown, R_FLOWN_RATE] = summary[:, li.S_MAX_RATE]
+    results[flown, R_FLOWN_ERROR] = summary[:, li.S_MAX_ERROR]
+    blew[flown] |= summary[:, li.S_STATUS] == pl.STATUS_BLOW_UP
+    demand = np.flatnonzero(pair_ok & ~quiet_fs)  # the rate limit acts at f_s
+    summary = fly_samples(s, demand, s.wind_factors[demand], np.full(demand.size, _INF),
+                          limits[demand])
+    results[demand, R_MAX_BETA] = summary[:, li.S_MAX_BETA]
+    blew[demand] |= summary[:, li.S_STATUS] == pl.STATUS_BLOW_UP
+    results[blew, R_STATUS] = pl.STATUS_BLOW_UP
+    for column in range(1, N_RESULTS - 1):  # a blown-up sample contributes no value
+        results[blew, column] = math.nan
+    return results

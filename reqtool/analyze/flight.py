@@ -72,6 +72,7 @@ class FlightModel:
     altitude: FloatArray  # m, at step boundaries
     wind: WindProfile
     wind_bytes: bytes | None = None
+    search: tuple[float, float, float, float] = (0.0, 10.0, 0.5, 0.01)  # min, max, scan, res.
     gains_designed: list[tuple[float, float, float, float]] = field(default_factory=list)
 
     def run(self, wind_factor: float, *, beta_max_deg: float | None = None,
@@ -202,6 +203,7 @@ def build_flight(spec: AnalysisSpec, loaded: LoadedYaml, base_dir: Path) -> Flig
     gains = design_lqr_gains(spec, wind) if spec.controller.lqr is not None else None
     grid = np.ascontiguousarray(coefficient_rows(spec, half, wind, gains))
     act = spec.actuator
+    search = spec.criteria.wind_factor_search
     model = FlightModel(
         times=times, grid=grid, dt=dt, n_steps=n_steps,
         x0=_initial_state(_ACTUATORS[act.model], float(grid[0, pl.THETA_REF])),
@@ -212,7 +214,8 @@ def build_flight(spec: AnalysisSpec, loaded: LoadedYaml, base_dir: Path) -> Flig
         rate_limit=act.rate_limit.value * DEG if act.rate_limit is not None else math.inf,
         error_limit=spec.criteria.attitude_error_limit.value * DEG,
         beta_max=act.beta_max.value * DEG,
-        altitude=_altitude(spec, times), wind=wind, wind_bytes=wind_bytes)
+        altitude=_altitude(spec, times), wind=wind, wind_bytes=wind_bytes,
+        search=(search.min, search.max, search.scan_step, search.resolution))
     if gains is not None:
         model.gains_designed = [(t, float(g[0]), float(g[1]), float(g[2]))
                                 for t, g in zip(gains[0], gains[1], strict=True)]

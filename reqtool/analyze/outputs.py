@@ -56,8 +56,9 @@ def steps_table(result: AnalysisResult) -> str:
     s = result.steps
     held = "control holds" if s.wind_control_holds else "CONTROL LOST"
 
-    def n(value: float, digits: int = 3) -> str:
-        return format_number(value, digits)
+    def n(value: float | None, digits: int = 3) -> str:
+        return "—" if value is None else format_number(value, digits)
+
 
     rows = [
         ("1", "max nozzle deflection, no wind", f"{n(s.nominal_max_deflection_deg)}°"),
@@ -66,9 +67,11 @@ def steps_table(result: AnalysisResult) -> str:
          f"{n(s.wind_max_attitude_error_deg)}°)"),
         ("3", "nozzle saturation β_max", f"±{n(s.beta_max_deg)}°"),
         ("4", "wind factor at which max |β| reaches β_max",
-         f"{n(s.critical_wind_factor, 4)} (± {n(s.factor_resolution)})"),
+         f"{n(s.critical_wind_factor, 4)} (± {n(s.factor_resolution)})"
+         if s.critical_wind_factor_reason is None else s.critical_wind_factor_reason),
         ("4", "wind factor at which control is lost",
-         f"{n(s.loss_of_control_wind_factor, 4)} (at t = {n(s.loss_of_control_time_s, 4)} s)"),
+         f"{n(s.loss_of_control_wind_factor, 4)} (at t = {n(s.loss_of_control_time_s, 4)} s)"
+         if s.loss_of_control_reason is None else s.loss_of_control_reason),
         ("5", "minimum required slew rate ω_SR = max |dβ/dt|",
          f"{n(s.required_slew_rate_deg_s)} °/s"),
         ("6", "design point D_P = B_w,min = ω_SR / (2π β_max)", f"{n(s.design_point_hz)} Hz"),
@@ -79,8 +82,8 @@ def steps_table(result: AnalysisResult) -> str:
                      f"D_P {n(s.design_point_with_margins_hz)} Hz"))
     if s.rate_limit_deg_s is not None:
         rows.append(("4'", f"with rate limit {n(s.rate_limit_deg_s)} °/s: critical / loss",
-                     f"{n(s.rate_limited_critical_wind_factor or 0.0, 4)} / "
-                     f"{n(s.rate_limited_loss_of_control_wind_factor or 0.0, 4)}"))
+                     f"{n(s.rate_limited_critical_wind_factor, 4)} / "
+                     f"{n(s.rate_limited_loss_of_control_wind_factor, 4)}"))
     width = max(len(r[1]) for r in rows)
     lines = [f"{result.title}  ({result.file})", ""]
     lines += [f"  {step:<3} {what:<{width}}  {value}" for step, what, value in rows]

@@ -86,13 +86,15 @@ def render_plots(result: AnalysisResult) -> dict[str, bytes]:
     axes.grid(alpha=0.3)
     plots["wind_profile"] = _svg(figure)
 
-    critical = result.runs["critical"]
+    critical = result.runs.get("critical")
+    slew = result.steps.required_slew_rate_deg_s
+    if critical is None or slew is None:  # no critical factor up to the search's maximum
+        return plots
     assert critical.times is not None and critical.series is not None
     figure = Figure(figsize=(8, 4.5))
     axes = figure.subplots()
     rate = np.diff(critical.series[:, pl.OUT_BETA] * DEG) / model.dt
     axes.plot(critical.times[1:], rate)
-    slew = result.steps.required_slew_rate_deg_s
     for sign in (1, -1):
         axes.axhline(sign * slew, color="r", linestyle=":", linewidth=0.8)
     axes.set(xlabel="flight time t (s)", ylabel="dβ/dt (deg/s)",

@@ -1,13 +1,16 @@
 """The six steps of the paper's Section 4, automated.
 
 1. simulate without wind: max |β|;  2. with the wind (factor of the file): max |β| and
-whether control holds;  3. apply the saturation β_max;  4. find, by a coarse scan and then
-bisection to the stated resolution, the wind factor at which max |β| first reaches β_max
-(the critical factor) and the factor at which control is lost (|θ - θ_ref| above the stated
-limit);  5. differentiate β(t) at the critical factor: the minimum required slew rate ω_SR;
-6. the design point D_P = B_w,min = ω_SR / (2π β_max) (Eq. 16), then with the margins.
-With a rate limit in the file, step 4 is re-run with it to show how it shrinks the margin.
-Steps 1-2 run without saturation (the paper introduces it in step 3).
+whether control holds;  3. apply the saturation β_max;  4. the critical wind factor: the smallest factor at which the nozzle angle flown without
+saturation reaches β_max (exactly, from the superposition of the flights at factor 0 and 1,
+``superposition.superpose``, as the campaign does), and, by a coarse scan and bisection to
+the stated resolution, the factor at which control is lost (|θ - θ_ref| above the stated
+limit, flown with saturation and the rate limit when one is given);  5. max |dβ/dt| at the
+critical factor: the minimum required slew rate ω_SR;  6. the design point
+D_P = B_w,min = ω_SR / (2π β_max) (Eq. 16), then with the margins. With a rate limit in the
+file the critical factor is also found flown with it. Steps 1-2 run without saturation (the
+paper introduces it in step 3) but with the rate limit. A factor that is not reached up to
+the search's maximum is a result (None, with the reason), not an error.
 """
 
 from __future__ import annotations
@@ -16,11 +19,19 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
+import numpy as np
+
+from reqtool.analyze.factor_search import BoolArray, FloatArray, IntArray, first_crossings
 from reqtool.analyze.flight import FlightModel, Run
 from reqtool.analyze.spec import AnalysisSpec
 from reqtool.load.diagnostics import SourceError
 from reqtool.load.yaml_reader import LoadedYaml
+from reqtool.physics import loop_integrator as li
+from reqtool.physics import pitch_loop as pl
+from reqtool.physics import superposition as sp
 from reqtool.physics.envelope import design_point
+
+DEG = math.pi / 180.0
 
 
 @dataclass(slots=True)
@@ -35,15 +46,17 @@ class StepResults:
     wind_control_holds: bool
     beta_max_deg: float
     wind_saturated_max_deflection_deg: float
-    critical_wind_factor: float
-    loss_of_control_wind_factor: float
-    loss_of_control_time_s: float
+    critical_wind_factor: float | None  # None: above the search's maximum (see the reason)
+    loss_of_control_wind_factor: float | None
+    loss_of_control_time_s: float | None
     factor_resolution: float
-    required_slew_rate_deg_s: float
-    design_point_hz: float
+    required_slew_rate_deg_s: float | None
+    design_point_hz: float | None
     slew_rate_margin_factor: float
-    required_slew_rate_with_margins_deg_s: float
-    design_point_with_margins_hz: float
+    required_slew_rate_with_margins_deg_s: float | None
+    design_point_with_margins_hz: float | None
+    critical_wind_factor_reason: str | None = None
+    loss_of_control_reason: str | None = None
     rate_limit_deg_s: float | None = None
     rate_limited_critical_wind_factor: float | None = None
     rate_limited_loss_of_control_wind_factor: float | None = None
@@ -68,15 +81,18 @@ class _Context:
         result = self.model.run(factor, saturate=saturate, rate_limited=rate_limited,
                                 record=record)
         if result.blew_up:
-            step = self.spec.simulation.step
-            raise SourceError(
-                self.loaded.file,
-                f"simulation.step: the simulation blew up at t = {result.end_time:.3f} s "
-                f"(non-finite or runaway state at wind factor {factor:g}); reduce the step "
-                f"(now {step}) below about 2.5 / (fastest loop frequency in rad/s), or check "
-                "the actuator bandwidth and the coefficients near that time",
-                self.loaded.position(("simulation", "step")))
+            raise self.blow_up(result.end_time, factor)
         return result
+
+    def blow_up(self, time: float, factor: float) -> SourceError:
+        step = self.spec.simulation.step
+        return SourceError(
+            self.loaded.file,
+            f"simulation.step: the simulation blew up at t = {time:.3f} s (non-finite or "
+            f"runaway state at wind factor {factor:g}); reduce the step (now {step}) below "
+            "about 2.5 / (fastest loop frequency in rad/s), or check the actuator bandwidth "
+            "and the coefficients near that time",
+            self.loaded.position(("simulation", "step")))
 
     def error(self, key: str, message: str) -> SourceError:
         return SourceError(self.loaded.file, f"criteria.wind_factor_search.{key}: {message}",
@@ -86,49 +102,67 @@ class _Context:
 def first_crossing(predicate: Callable[[float], bool], low: float, high: float,
                    scan_step: float, resolution: float) -> tuple[float, float] | None:
     """Smallest factor in [low, high] where ``predicate`` turns true, bracketed to
-    ``resolution``: a coarse scan finds the first interval whose upper end is true, then
-    bisection narrows it. Returns (last factor known false, first factor known true), or
-    None if the predicate is false all the way to ``high``. ``predicate(low)`` must be false.
+    ``resolution`` (``factor_search.first_crossings`` for one sample, the campaign's
+    algorithm). Returns (last factor known false, first factor known true), or None if the
+    predicate is false all the way to ``high``. ``predicate(low)`` must be false.
     """
-    previous = low
-    count = max(1, math.ceil((high - low) / scan_step - 1e-9))
-    for index in range(1, count + 1):
-        factor = min(high, low + index * scan_step)
-        if predicate(factor):
-            lo, hi = previous, factor
-            while hi - lo > resolution:
-                middle = 0.5 * (lo + hi)
-                if predicate(middle):
-                    hi = middle
-                else:
-                    lo = middle
-            return lo, hi
-        previous = factor
-    return None
+    def batch(samples: IntArray, factors: FloatArray) -> BoolArray:
+        return np.array([predicate(float(f)) for f in factors], dtype=bool)
+
+    lo, hi = first_crossings(batch, np.zeros(1, dtype=np.int64), low, high, scan_step,
+                             resolution)
+    if not math.isfinite(hi[0]):
+        return None
+    return float(lo[0]), float(hi[0])
 
 
-def _search(ctx: _Context, what: str, predicate: Callable[[float], bool]) -> float:
+def _search(ctx: _Context, what: str, predicate: Callable[[float], bool]) -> float | None:
+    """The first factor at which ``predicate`` holds, None if none up to the maximum."""
     search = ctx.spec.criteria.wind_factor_search
     if predicate(search.min):
         raise ctx.error("min", f"the search range brackets nothing: {what} already at the "
                         f"minimum factor {search.min:g}; lower 'min'")
     found = first_crossing(predicate, search.min, search.max, search.scan_step,
                            search.resolution)
-    if found is None:
-        raise ctx.error("max", f"the search range brackets nothing: {what} nowhere up to the "
-                        f"maximum factor {search.max:g}; raise 'max'")
-    return found[1]
+    return None if found is None else found[1]
 
 
-def find_critical_wind_factor(ctx: _Context, rate_limited: bool = False) -> float:
-    """Smallest wind factor at which max |β| reaches β_max (saturated runs)."""
+def superposed(ctx: _Context, factor: float) -> FloatArray:
+    """``superposition.superpose`` of the unsaturated, unlimited pair (factors 0 and 1)."""
+    model = ctx.model
+    summary, trace = model.fly(np.array([0.0, 1.0]), np.full(2, math.inf),
+                               np.full(2, math.inf), record=li.N_TRACE)
+    if np.any(summary[:, li.S_STATUS] == pl.STATUS_BLOW_UP):
+        raise ctx.blow_up(float(model.times[int(summary[:, li.S_LAST].min())]), 1.0)
+    out = np.empty(sp.N_SUPERPOSED)
+    sp.superpose(trace, int(summary[:, li.S_LAST].min()), model.dt, model.beta_max, factor,
+                 out)
+    return out
+
+
+def find_critical_wind_factor(ctx: _Context, rate_limited: bool = False,
+                              ) -> tuple[float | None, float]:
+    """The smallest wind factor at which the nozzle angle flown without saturation reaches
+    β_max, and ω_SR there (max |dβ/dt|, rad/s). Without the rate limit the loop is linear
+    and the superposition pair gives both exactly; with it, the bracketing search over
+    unsaturated rate-limited flights (unless the pair proves the limit never acts)."""
+    pair = superposed(ctx, 0.0)
+    critical = float(pair[sp.P_CRITICAL])
+    if not rate_limited or pair[sp.P_CRITICAL_ACTUATOR_RATE] <= ctx.model.rate_limit:
+        if critical > ctx.spec.criteria.wind_factor_search.max:
+            return None, math.nan
+        return critical, float(pair[sp.P_CRITICAL_RATE])
     limit = ctx.model.beta_max * (1 - 1e-9) * 180.0 / math.pi
-    return _search(ctx, "max |β| reaches β_max",
-                   lambda f: ctx.run(f, rate_limited=rate_limited).max_beta_deg >= limit)
+    found = _search(ctx, "max |β| reaches β_max", lambda f: ctx.run(
+        f, saturate=False, rate_limited=True).max_beta_deg >= limit)
+    if found is None:
+        return None, math.nan
+    return found, ctx.run(found, saturate=False, rate_limited=True).max_rate_deg_s * DEG
 
 
-def find_loss_of_control_factor(ctx: _Context, rate_limited: bool = False) -> float:
-    """Smallest wind factor at which |θ - θ_ref| exceeds the limit (saturated runs)."""
+def find_loss_of_control_factor(ctx: _Context, rate_limited: bool = True) -> float | None:
+    """Smallest wind factor at which |θ - θ_ref| exceeds the limit, flown with saturation
+    and (when the file gives one) the rate limit."""
     return _search(ctx, "control is lost",
                    lambda f: ctx.run(f, rate_limited=rate_limited).lost_control)
 
@@ -136,21 +170,25 @@ def find_loss_of_control_factor(ctx: _Context, rate_limited: bool = False) -> fl
 def run_six_steps(spec: AnalysisSpec, loaded: LoadedYaml, model: FlightModel) -> SixSteps:
     ctx = _Context(spec, loaded, model)
     factor = spec.wind.factor
-    nominal = ctx.run(0.0, saturate=False, record=True)
+    nominal = ctx.run(0.0, saturate=False, rate_limited=True, record=True)
     if nominal.lost_control:
         raise SourceError(
             loaded.file, f"criteria.attitude_error_limit: control is lost without wind at "
             f"t = {nominal.end_time:.3f} s (attitude error above "
             f"{spec.criteria.attitude_error_limit}); check the pitch program and the gains",
             loaded.position(("criteria", "attitude_error_limit")))
-    windy = ctx.run(factor, saturate=False, record=True)
-    saturated = ctx.run(factor)
-    critical = find_critical_wind_factor(ctx)
+    windy = ctx.run(factor, saturate=False, rate_limited=True, record=True)
+    saturated = ctx.run(factor, rate_limited=True)
+    critical, slew_rad = find_critical_wind_factor(ctx)
     loss = find_loss_of_control_factor(ctx)
-    critical_run = ctx.run(critical, record=True)
-    loss_run = ctx.run(loss, record=True)
+    search_max = spec.criteria.wind_factor_search.max
+    runs = {"nominal": nominal, "wind": windy}
+    if critical is not None:
+        runs["critical"] = ctx.run(critical, saturate=False, record=True)
+    if loss is not None:
+        runs["loss"] = ctx.run(loss, rate_limited=True, record=True)
     beta_max = model.beta_max * 180.0 / math.pi
-    slew = critical_run.max_rate_deg_s
+    slew = slew_rad / DEG
     margins = spec.criteria.margins
     margin = margins.slew_rate_factor * margins.uncertainty_factor
     steps = StepResults(
@@ -164,17 +202,25 @@ def run_six_steps(spec: AnalysisSpec, loaded: LoadedYaml, model: FlightModel) ->
         wind_saturated_max_deflection_deg=saturated.max_beta_deg,
         critical_wind_factor=critical,
         loss_of_control_wind_factor=loss,
-        loss_of_control_time_s=loss_run.end_time,
+        loss_of_control_time_s=runs["loss"].end_time if loss is not None else None,
         factor_resolution=spec.criteria.wind_factor_search.resolution,
-        required_slew_rate_deg_s=slew,
-        design_point_hz=design_point(slew, beta_max),
+        required_slew_rate_deg_s=slew if critical is not None else None,
+        design_point_hz=design_point(slew, beta_max) if critical is not None else None,
         slew_rate_margin_factor=margin,
-        required_slew_rate_with_margins_deg_s=slew * margin,
-        design_point_with_margins_hz=design_point(slew * margin, beta_max),
+        required_slew_rate_with_margins_deg_s=slew * margin if critical is not None else None,
+        design_point_with_margins_hz=(design_point(slew * margin, beta_max)
+                                      if critical is not None else None),
     )
+    if critical is None:
+        steps.critical_wind_factor_reason = (
+            f"the nozzle angle flown without saturation stays below β_max up to the search's "
+            f"maximum factor {search_max:g}: critical factor > {search_max:g}")
+    if loss is None:
+        steps.loss_of_control_reason = (
+            f"control holds up to the search's maximum factor {search_max:g}: "
+            f"loss-of-control factor > {search_max:g}")
     if math.isfinite(model.rate_limit):
         steps.rate_limit_deg_s = model.rate_limit * 180.0 / math.pi
-        steps.rate_limited_critical_wind_factor = find_critical_wind_factor(ctx, True)
-        steps.rate_limited_loss_of_control_wind_factor = find_loss_of_control_factor(ctx, True)
-    return SixSteps(steps, {"nominal": nominal, "wind": windy, "critical": critical_run,
-                            "loss": loss_run})
+        steps.rate_limited_critical_wind_factor = find_critical_wind_factor(ctx, True)[0]
+        steps.rate_limited_loss_of_control_wind_factor = loss
+    return SixSteps(steps, runs)

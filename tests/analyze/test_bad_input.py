@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import re
 from collections.abc import Callable
 from pathlib import Path
@@ -86,14 +88,22 @@ def test_negative_or_nan_coefficient(cli: Any, tmp_path: Path, field: str, value
     assert message.startswith(f"vehicle.table.1.{field}: ") and expected in message
 
 
-def test_search_range_brackets_nothing(cli: Any, tmp_path: Path) -> None:
+def test_no_crossing_up_to_max_is_a_result_not_an_error(cli: Any, tmp_path: Path) -> None:
+    """β_max not reached and control kept up to 'max' is an answer (a margin): exit 0, the
+    JSON has null with the reason; a search that starts above the crossing is an error."""
     data = vls1_data()
     data["criteria"]["wind_factor_search"]["max"] = 1.5
     path = write_variant(tmp_path, data)
-    message, line = _error(cli, path, tmp_path)
-    assert message.startswith("criteria.wind_factor_search.max: the search range brackets "
-                              "nothing")
-    assert line == _line_of(path, "max: 1.5")
+    status, out, err = cli("analyze", str(path), "--out", str(tmp_path / "out"), "--format",
+                           "json")
+    assert status == 0, err
+    steps = json.loads(out)["steps"]
+    assert steps["critical_wind_factor"] is None and steps["required_slew_rate_deg_s"] is None
+    assert "critical factor > 1.5" in steps["critical_wind_factor_reason"]
+    assert steps["loss_of_control_wind_factor"] is None
+    assert "loss-of-control factor > 1.5" in steps["loss_of_control_reason"]
+    status, out, _ = cli("analyze", str(path), "--out", str(tmp_path / "out"))
+    assert status == 0 and "critical factor > 1.5" in out
     data["criteria"]["wind_factor_search"].update({"min": 20.0, "max": 30.0})
     path = write_variant(tmp_path, data)
     message, _ = _error(cli, path, tmp_path)

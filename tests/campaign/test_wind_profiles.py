@@ -28,7 +28,7 @@ from reqtool.analyze.campaign import (
 from reqtool.analyze.campaign_output import json_text, text_report
 from reqtool.analyze.campaign_stats import Sketch, level_name
 from reqtool.analyze.dispersions import sample_profiles, standard_normals
-from reqtool.physics import dual_flight as df
+from reqtool.physics import loop_integrator as li
 from reqtool.physics import pitch_loop as pl
 from tests.analyze.helpers import vls1_data, write_variant
 from tests.campaign.test_dispersion_input import LOCATION, _error
@@ -96,33 +96,33 @@ def test_without_profiles_the_campaign_is_bit_for_bit_what_it_was() -> None:
     assert PROFILE_INPUT not in inputs.shown and not inputs.profiles.any()
 
 
-def test_the_dual_kernel_reads_the_profile_as_the_grid_s_wind_column(tmp_path: Path) -> None:
-    """``simulate_dual_wind`` on the grid's own column is ``simulate_dual``; on another
-    profile it is ``simulate_dual`` on a grid copy holding that profile, to the last bit."""
+def test_the_integrator_reads_the_profile_as_the_grid_s_wind_column(tmp_path: Path) -> None:
+    """``loop_integrator.fly`` with a profile as its wind column is ``fly`` on a grid copy
+    holding that profile (and scaled columns are the copied, scaled grid), to the last bit."""
     plan = campaign_plan(_file(tmp_path, "two.yaml", profiles=[TABLE]))
     model = plan.model
     scale, offset = np.ones(pl.N_COLUMNS), np.zeros(pl.N_COLUMNS)
     scale[pl.MU_ALPHA], offset[pl.MU_BETA] = 1.1, 0.2
-    args = (model.dt, model.n_steps, model.x0, model.actuator, model.omega, model.zeta, 0)
+    ones, zeros = np.ones(pl.N_COLUMNS), np.zeros(pl.N_COLUMNS)
 
-    def dual(grid: np.ndarray, wind: np.ndarray | None) -> tuple[Any, np.ndarray]:
-        trace = np.empty((model.n_steps + 1, df.N_DUAL))
-        history = np.zeros((2, 1))
-        if wind is None:
-            out = df.simulate_dual(grid, scale, offset, *args, history, trace)
-        else:
-            out = df.simulate_dual_wind(grid, wind, scale, offset, *args, history, trace)
-        return out, trace
+    def pair(grid: np.ndarray, wind: np.ndarray, s: np.ndarray, o: np.ndarray,
+             ) -> tuple[np.ndarray, np.ndarray]:
+        trace = np.empty((model.n_steps + 1, 2, li.N_TRACE))
+        summary = np.empty((2, li.N_SUMMARY))
+        free = np.full(2, math.inf)
+        li.fly(grid, np.ascontiguousarray(wind), s, o, model.dt, model.n_steps, model.x0,
+               np.array([0.0, 1.0]), free, free, math.inf, model.actuator, model.omega,
+               model.zeta, 0, trace, summary)
+        return summary, trace
 
     assert np.array_equal(plan.winds[0], model.grid[:, pl.WIND])
-    own = dual(model.grid, None)
-    same = dual(model.grid, plan.winds[0])
-    assert own[0] == same[0] and np.array_equal(own[1], same[1])
     copied = model.grid.copy()
     copied[:, pl.WIND] = plan.winds[1]
-    other = dual(model.grid, plan.winds[1])
-    expected = dual(copied, None)
-    assert other[0] == expected[0] and np.array_equal(other[1], expected[1])
+    other = pair(model.grid, plan.winds[1], scale, offset)
+    scaled = copied * scale + offset
+    expected = pair(np.ascontiguousarray(scaled), scaled[:, pl.WIND], ones, zeros)
+    assert np.array_equal(other[0], expected[0]) and np.array_equal(other[1], expected[1])
+    own = pair(model.grid, model.grid[:, pl.WIND], scale, offset)
     assert not np.array_equal(other[1], own[1])
 
 
