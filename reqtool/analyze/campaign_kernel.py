@@ -180,6 +180,10 @@ def critical_by_search(s: Samples, which: IntArray) -> tuple[FloatArray, FloatAr
 def evaluate(s: Samples) -> FloatArray:
     """Every sample's results (n, N_RESULTS), SI/rad (see the module docstring)."""
     n = s.wind_factors.size
+    if s.winds.ndim != 2 or s.winds.shape[1] != s.grid.shape[0] or s.profiles.shape != (n,):
+        raise ValueError("winds must be (K, grid rows) and profiles one index per sample")
+    if n and (s.profiles.min() < 0 or s.profiles.max() >= s.winds.shape[0]):
+        raise ValueError("a profile index is outside the candidate winds")
     results = np.full((n, N_RESULTS), math.nan)
     pair_ok, sup = superposed_pairs(s)
     limits = s.rate_limits

@@ -100,8 +100,12 @@ def test_rate_limit_shrinks_the_margin(tmp_path: Path, vls1: Any) -> None:
     s = result.steps
     assert s.rate_limit_deg_s == pytest.approx(1.5)
     assert s.rate_limited_loss_of_control_wind_factor is not None
-    assert s.rate_limited_loss_of_control_wind_factor < s.loss_of_control_wind_factor
+    # loss of control is flown with the limit; the critical factor and ω_SR are not
+    assert s.loss_of_control_wind_factor == s.rate_limited_loss_of_control_wind_factor
+    assert s.loss_of_control_wind_factor < vls1.steps.loss_of_control_wind_factor - 1.0
     assert s.critical_wind_factor == vls1.steps.critical_wind_factor
+    assert s.rate_limited_critical_wind_factor is not None
+    assert s.rate_limited_critical_wind_factor != s.critical_wind_factor
 
 
 def test_output_dir_is_created(cli: Any, tmp_path: Path) -> None:

@@ -68,7 +68,7 @@ def test_raising_beta_max_raises_the_critical_factor(vls1: Any) -> None:
     for beta_max_deg in (2.5, 3.0, 3.5):
         model = dataclasses.replace(vls1.model, beta_max=math.radians(beta_max_deg))
         ctx = _Context(load_analysis(VLS1).spec, load_analysis(VLS1).source, model)
-        factors.append(find_critical_wind_factor(ctx))
+        factors.append(find_critical_wind_factor(ctx)[0])
     assert factors[0] < factors[1] < factors[2]
     assert factors[1] == pytest.approx(vls1.steps.critical_wind_factor)
 

@@ -19,6 +19,7 @@ from scipy.integrate import solve_ivp
 
 from reqtool.analyze import load_analysis, run_analysis
 from reqtool.analyze.flight import FlightModel
+from reqtool.physics import loop_integrator as li
 from reqtool.physics import pitch_loop as pl
 from tests.analyze.helpers import VLS1, vls1_data, write_variant
 
@@ -93,7 +94,7 @@ def test_ideal_actuator_unsaturated(vls1: Any) -> None:
 
 
 def test_ideal_actuator_saturated(vls1: Any) -> None:
-    _compare(vls1.model, vls1.steps.critical_wind_factor, saturate=True)
+    _compare(vls1.model, vls1.steps.critical_wind_factor * 1.05, saturate=True)
 
 
 def test_second_order_actuator_saturated(tmp_path: Path) -> None:
@@ -112,15 +113,15 @@ def test_the_tolerance_can_fail(vls1: Any) -> None:
 
 
 def test_batch_kernel_matches_single_runs(vls1: Any) -> None:
+    """A batch of flights through the one integrator is each flight alone, to the bit."""
     model = vls1.model
     factors = np.array([0.0, 1.0, vls1.steps.critical_wind_factor, 6.0])
-    summary = np.empty((factors.size, 6))
-    pl.simulate_batch(model.grid, model.dt, model.n_steps, model.x0, factors,
-                      np.full(factors.size, model.beta_max), model.actuator, model.omega,
-                      model.zeta, model.delay_steps, math.inf, model.error_limit, summary)
+    summary, _ = model.fly(factors, np.full(factors.size, model.beta_max),
+                           np.full(factors.size, math.inf))
     for factor, row in zip(factors, summary, strict=True):
         run = model.run(float(factor))
-        assert row[0] == run.status
-        assert np.degrees(row[2]) == pytest.approx(run.max_beta_deg, rel=1e-12)
-        assert np.degrees(row[3]) == pytest.approx(run.max_error_deg, rel=1e-12)
-    assert summary[-1, 0] == pl.STATUS_LOST_CONTROL and summary[0, 0] == pl.STATUS_OK
+        assert row[li.S_STATUS] == run.status
+        assert row[li.S_MAX_BETA] / (math.pi / 180) == run.max_beta_deg
+        assert row[li.S_MAX_ERROR] / (math.pi / 180) == run.max_error_deg
+    assert summary[-1, li.S_STATUS] == pl.STATUS_LOST_CONTROL
+    assert summary[0, li.S_STATUS] == pl.STATUS_OK

@@ -443,9 +443,12 @@ def test_the_kernel_rejects_a_profile_index_out_of_range(tmp_path: Path) -> None
     plan = campaign_plan(_file(tmp_path, "mixed.yaml", profiles=[TABLE]))
     inputs = sample_inputs(plan, 0, 3)
     model = plan.model
+    samples = ck.Samples(
+        grid=model.grid, winds=plan.winds, profiles=np.array([0, 2, 1]),
+        columns=inputs.columns, scales=inputs.scales, offsets=inputs.offsets, dt=model.dt,
+        n_steps=model.n_steps, x0=model.x0, wind_factors=inputs.wind_factors,
+        beta_maxes=inputs.beta_maxes, rate_limits=inputs.rate_limits,
+        actuator=model.actuator, omegas=inputs.omegas, zetas=inputs.zetas,
+        delays=inputs.delays, error_limit=model.error_limit, search=model.search)
     with pytest.raises(ValueError, match="outside the candidate winds"):
-        ck.campaign_batch(model.grid, inputs.columns, inputs.scales, inputs.offsets,
-                          model.dt, model.n_steps, model.x0, inputs.wind_factors,
-                          inputs.beta_maxes, model.actuator, inputs.omegas, inputs.zetas,
-                          inputs.delays, model.error_limit, np.empty((3, ck.N_RESULTS)),
-                          winds=plan.winds, profiles=np.array([0, 2, 1]))
+        ck.evaluate(samples)
