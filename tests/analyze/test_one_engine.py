@@ -1,0 +1,219 @@
+"""One engine: the six steps and a zero-dispersion campaign agree, and both agree with solve_ivp.
+
+The reference is scipy's ``solve_ivp`` (DOP853, rtol 1e-9) on Eqs. 14-15 + Fig. 2 + the
+actuator written out again here; a transport delay by the method of steps (one solve per
+delay interval, the delayed command read from the previous interval's dense output). The
+critical factor is the smallest factor at which the unsaturated nozzle angle reaches β_max
+(the loop is linear there: from the factor-0 and factor-1 solutions), ω_SR the max |dβ/dt|
+(backward differences on the step grid) at it. Stated tolerances: the critical factor within
+the search resolution, ω_SR within 0.5 %.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from reqtool.analyze import load_analysis, run_analysis
+from reqtool.analyze import campaign_kernel as ck
+from reqtool.analyze.campaign import campaign_plan, evaluate_samples
+from reqtool.analyze.flight import FlightModel
+from reqtool.physics import pitch_loop as pl
+from tests.analyze.helpers import vls1_data, write_variant
+
+ACTUATORS: dict[str, dict[str, Any]] = {
+    "ideal": {"model": "ideal"},
+    "ideal, delay": {"model": "ideal", "delay": "0.05 s"},
+    "first order": {"model": "first_order", "bandwidth": "2 Hz"},
+    "first order, delay": {"model": "first_order", "bandwidth": "3 Hz", "delay": "0.03 s"},
+    "second order": {"model": "second_order", "bandwidth": "5 Hz", "damping": 0.7},
+    "second order, delay": {"model": "second_order", "bandwidth": "5 Hz", "damping": 0.7,
+                            "delay": "0.02 s"},
+}
+TINY = {"vehicle": {"mu_alpha": {"std": "0.001 %"}}, "seed": 3}
+
+
+def _variant(tmp_path: Path, actuator: dict[str, Any], **extra: Any) -> Path:
+    data = vls1_data()
+    data["actuator"] = {"beta_max": "3 deg", **actuator, **extra}
+    data["dispersions"] = TINY
+    return write_variant(tmp_path, data)
+
+
+def reference_beta(model: FlightModel, factor: float) -> np.ndarray:
+    """β(t) (rad) at the step times, unsaturated, by solve_ivp (method of steps if delayed)."""
+    half = model.times[0] + 0.5 * model.dt * np.arange(model.grid.shape[0])
+    grid = model.grid
+    order = (0, 1, 2)[model.actuator]
+    omega, zeta = model.omega, model.zeta
+    delay = model.delay_steps * model.dt
+
+    def coefficients(t: float) -> np.ndarray:
+        k = min(max(int((t - half[0]) / (half[1] - half[0])), 0), half.size - 2)
+        s = (t - half[k]) / (half[k + 1] - half[k])
+        return np.asarray(grid[k] * (1 - s) + grid[k + 1] * s)
+
+    def command(x: np.ndarray, c: np.ndarray) -> float:
+        return float(c[pl.K_P] * (x[1] - c[pl.THETA_REF]) + c[pl.K_I] * x[3]
+                     + c[pl.K_D] * x[2])
+
+    def rhs(t: float, x: np.ndarray, delayed: Any) -> list[float]:
+        c = coefficients(t)
+        u = delayed(t) if delayed is not None else command(x, c)
+        beta = u if order == 0 else x[4]
+        alpha = (x[0] - factor * c[pl.WIND]) / c[pl.U]
+        g, theta_0 = c[pl.GRAVITY], c[pl.THETA_0]
+        out = [-c[pl.Z_ALPHA] * alpha + c[pl.Z_BETA] * beta - g * math.sin(theta_0)
+               - g * math.cos(theta_0) * (x[1] - theta_0) + c[pl.U] * x[2],
+               x[2], -c[pl.MU_Q] * x[2] + c[pl.MU_ALPHA] * alpha - c[pl.MU_BETA] * beta,
+               x[1] - c[pl.THETA_REF]]
+        if order == 1:
+            out.append(omega * (u - x[4]))
+        elif order == 2:
+            out += [x[5], omega**2 * (u - x[4]) - 2 * zeta * omega * x[5]]
+        return out
+
+    x0 = [factor * grid[0, pl.WIND], model.x0[pl.THETA], 0.0, 0.0] + [0.0] * order
+    t0, t1 = float(model.times[0]), float(model.times[-1])
+    options = {"method": "DOP853", "rtol": 1e-9, "atol": 1e-12, "max_step": 0.05}
+    if delay == 0.0:
+        sol = solve_ivp(rhs, (t0, t1), x0, dense_output=True, args=(None,), **options)
+        assert sol.success
+        pieces = [(t0, t1, sol.sol)]
+    else:
+        initial = command(np.array(x0), coefficients(t0))
+        pieces = []
+        previous: Any = None
+        start, state = t0, x0
+        while start < t1 - 1e-12:
+            end = min(t1, start + delay)
+            if previous is None:
+                def delayed(t: float) -> float:
+                    return initial
+            else:
+                def delayed(t: float, p: Any = previous) -> float:
+                    return command(p(t - delay), coefficients(t - delay))
+            sol = solve_ivp(rhs, (start, end), state, dense_output=True, args=(delayed,),
+                            **options)
+            assert sol.success
+            pieces.append((start, end, sol.sol))
+            previous, start, state = sol.sol, end, sol.y[:, -1]
+    beta = np.empty(model.times.size)
+    piece = 0
+    for i, t in enumerate(model.times):
+        while t > pieces[piece][1] + 1e-12:
+            piece += 1
+        x = pieces[piece][2](t)
+        if order:
+            beta[i] = x[4]
+        elif delay == 0.0:
+            beta[i] = command(x, coefficients(t))
+        else:
+            beta[i] = (command(np.array(x0), coefficients(t0)) if t < t0 + delay - 1e-12
+                       else command(_at(pieces, t - delay), coefficients(t - delay)))
+    return beta
+
+
+def _at(pieces: list[Any], t: float) -> np.ndarray:
+    for start, end, solution in pieces:
+        if start - 1e-12 <= t <= end + 1e-12:
+            return np.asarray(solution(t))
+    raise AssertionError(t)
+
+
+def reference_critical(model: FlightModel) -> tuple[float, float]:
+    """(critical factor, ω_SR in rad/s) from the solve_ivp flights at factor 0 and 1."""
+    b0, b1 = reference_beta(model, 0.0), reference_beta(model, 1.0)
+    bw = b1 - b0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        f = np.where(bw > 0, (model.beta_max - b0) / bw,
+                     np.where(bw < 0, (-model.beta_max - b0) / bw, np.inf))
+    critical = float(np.min(f))
+    beta = b0 + critical * bw
+    return critical, float(np.max(np.abs(np.diff(beta))) / model.dt)
+
+
+@pytest.mark.parametrize("name", list(ACTUATORS))
+def test_analyze_campaign_and_solve_ivp_agree(tmp_path: Path, name: str) -> None:
+    path = _variant(tmp_path, ACTUATORS[name])
+    steps = run_analysis(path).steps
+    assert steps.critical_wind_factor is not None
+    assert steps.required_slew_rate_deg_s is not None
+    resolution = steps.factor_resolution
+    results, _ = evaluate_samples(campaign_plan(path), 0, 3)
+    for row in results:
+        assert row[ck.R_STATUS] == pl.STATUS_OK
+        assert abs(row[ck.R_CRITICAL] - steps.critical_wind_factor) <= resolution
+        assert math.degrees(row[ck.R_REQUIRED_RATE]) == pytest.approx(
+            steps.required_slew_rate_deg_s, rel=5e-3)
+    critical, rate = reference_critical(load_analysis(path).model)
+    assert abs(critical - steps.critical_wind_factor) <= resolution, (critical, steps)
+    assert steps.required_slew_rate_deg_s == pytest.approx(math.degrees(rate), rel=5e-3)
+
+
+def test_the_reference_discriminates(tmp_path: Path) -> None:
+    """A 10 ms error in the delay is outside the stated tolerances: the check can fail."""
+    path = _variant(tmp_path, ACTUATORS["ideal, delay"])
+    model = load_analysis(path).model
+    steps = run_analysis(path).steps
+    shifted = dataclasses.replace(model, delay_steps=model.delay_steps + 1)
+    critical, rate = reference_critical(shifted)
+    assert steps.required_slew_rate_deg_s is not None
+    assert (abs(critical - (steps.critical_wind_factor or 0.0)) > steps.factor_resolution
+            or abs(math.degrees(rate) / steps.required_slew_rate_deg_s - 1) > 5e-3)
+
+
+@pytest.mark.parametrize("name", ["ideal", "first order", "second order, delay"])
+def test_a_rate_limit_that_never_acts_changes_nothing(tmp_path: Path, name: str) -> None:
+    free = run_analysis(_variant(tmp_path, ACTUATORS[name])).steps
+    limited = run_analysis(_variant(tmp_path, ACTUATORS[name], rate_limit="1000 deg/s")).steps
+    for field in ("critical_wind_factor", "loss_of_control_wind_factor",
+                  "required_slew_rate_deg_s", "wind_max_deflection_deg",
+                  "nominal_max_deflection_deg", "wind_saturated_max_deflection_deg"):
+        assert getattr(limited, field) == pytest.approx(getattr(free, field), rel=1e-6), field
+    assert limited.rate_limited_critical_wind_factor == pytest.approx(
+        free.critical_wind_factor, rel=1e-6)
+
+
+def test_the_campaign_flies_the_rate_limit(tmp_path: Path) -> None:
+    """VLS-1 with a 1.5 °/s limit loses control near factor 3.1 (six steps); a campaign at
+    factor 3.5 must lose it in every run, and not without the limit."""
+    data = vls1_data()
+    data["actuator"]["rate_limit"] = "1.5 deg/s"
+    data["wind"]["factor"] = 3.5
+    data["dispersions"] = TINY
+    path = write_variant(tmp_path, data)
+    steps = run_analysis(path).steps
+    assert steps.loss_of_control_wind_factor is not None
+    assert steps.loss_of_control_wind_factor < 3.5
+    results, _ = evaluate_samples(campaign_plan(path), 0, 4)
+    assert np.all(results[:, ck.R_STATUS] == pl.STATUS_LOST_CONTROL)
+    del data["actuator"]["rate_limit"]
+    results, _ = evaluate_samples(campaign_plan(write_variant(tmp_path, data)), 0, 4)
+    assert np.all(results[:, ck.R_STATUS] == pl.STATUS_OK)
+
+
+def test_linear_model_is_eqs_14_15_and_fig_2(tmp_path: Path) -> None:
+    """A, B, C, E extracted from the one rates function equal the equations written out."""
+    model = load_analysis(_variant(tmp_path, ACTUATORS["first order"])).model
+    row = model.grid[400]
+    lin = pl.linear_loop(row, model.actuator, model.omega, model.zeta)
+    u, za, zb = row[pl.U], row[pl.Z_ALPHA], row[pl.Z_BETA]
+    ma, mb, mq = row[pl.MU_ALPHA], row[pl.MU_BETA], row[pl.MU_Q]
+    g_cos = row[pl.GRAVITY] * math.cos(row[pl.THETA_0])
+    w = model.omega
+    a = np.array([[-za / u, -g_cos, u, 0, zb], [0, 0, 1, 0, 0], [ma / u, 0, -mq, 0, -mb],
+                  [0, 1, 0, 0, 0], [0, 0, 0, 0, -w]])
+    assert np.allclose(lin.a, a, rtol=1e-12, atol=1e-12)
+    assert np.allclose(lin.b[:, 0], [0, 0, 0, 0, w], rtol=1e-12)
+    assert np.allclose(lin.c[0], [0, row[pl.K_P], row[pl.K_D], row[pl.K_I], 0], rtol=1e-12)
+    assert np.allclose(lin.e[:, 0], [za / u, 0, -ma / u, 0, 0], rtol=1e-12)
+    assert lin.layout.names == ("w", "theta", "q", "z", "beta")
+    assert np.array_equal(pl.closed_loop_matrix(row, model.actuator, model.omega, model.zeta),
+                          lin.a + lin.b @ lin.c)
