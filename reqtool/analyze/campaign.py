@@ -261,8 +261,8 @@ def evaluate_chunk(plan: CampaignPlan, index: int, start: int, stop: int) -> Chu
         "lost_control": status == pl.STATUS_LOST_CONTROL,
         "saturated": ~failed & (results[:, ck.R_FLOWN_MAX_BETA]
                                 >= inputs.beta_maxes * (1 - 1e-9)),
-        "numerical_failures": failed,
-        "no_critical_factor": ~np.isfinite(critical),
+        "blew_up": failed,
+        "no_critical_factor": ~failed & ~np.isfinite(critical),
     }
     stats = CampaignStats()
     stats.add(start, metrics, flags, inputs.shown,

@@ -104,8 +104,8 @@ def text_report(result: CampaignResult) -> str:
             continue
         lines.append(f"  P({what}) = {_n(100 * p['probability'])} % ({p['count']} of "
                      f"{p['runs']}; 95 % CI {_n(100 * p['ci_low'])}–{_n(100 * p['ci_high'])} %)")
-    if s["counters"]["numerical_failures"]:
-        lines.append(f"  numerical failures (blow-up): {s['counters']['numerical_failures']}")
+    if s["counters"]["blew_up"]:
+        lines.append(f"  numerical failures (blow-up): {s['counters']['blew_up']}")
     if "wind_profiles" in s:
         lines.append("")
         lines += _profile_lines(s["wind_profiles"])

@@ -178,7 +178,7 @@ METRICS: dict[str, tuple[bool, str]] = {
                                     "not of the run's own wind)"),
     "max_attitude_error_deg": (True, "max |θ - θ_ref| flown at the run's wind factor"),
 }
-COUNTERS = ("lost_control", "saturated", "numerical_failures", "no_critical_factor")
+COUNTERS = ("lost_control", "saturated", "blew_up", "no_critical_factor")
 
 
 def _metric_summary(name: str, sketch: Sketch) -> dict[str, Any]:
@@ -191,7 +191,7 @@ def _metric_summary(name: str, sketch: Sketch) -> dict[str, Any]:
 
 
 def _probabilities(runs: int, counters: dict[str, int]) -> dict[str, Any]:
-    flown = runs - counters["numerical_failures"]
+    flown = runs - counters["blew_up"]
     probabilities = {}
     for name in ("lost_control", "saturated"):
         low, high = clopper_pearson(counters[name], flown)

@@ -19,8 +19,10 @@ from reqtool.analyze.spec import AnalysisSpec
 from reqtool.analyze.wind import WindProfile, build_wind
 from reqtool.load.diagnostics import Position, SourceError
 from reqtool.load.yaml_reader import LoadedYaml
+from reqtool.load.quantities import format_number
 from reqtool.physics import loop_integrator as li
 from reqtool.physics import pitch_loop as pl
+from reqtool.physics.step_limit import largest_stable_step
 
 FloatArray = npt.NDArray[np.float64]
 DEG = math.pi / 180.0
@@ -235,9 +237,14 @@ def check_stability(spec: AnalysisSpec, loaded: LoadedYaml, model: FlightModel,
         points.update(g.t.value for g in spec.controller.gains)
     checked = np.array(sorted(p for p in points if start <= p <= end))
     rows = coefficient_rows(spec, checked, wind, gains)
+    fastest: tuple[float, complex, float] = (math.inf, 0j, 0.0)
     for time, row in zip(checked, rows, strict=True):
         eigenvalues = np.linalg.eigvals(pl.closed_loop_matrix(row, model.actuator, model.omega,
                                                               model.zeta))
+        for eigenvalue in eigenvalues:
+            step = largest_stable_step(complex(eigenvalue))
+            if step < fastest[0]:
+                fastest = (step, complex(eigenvalue), float(time))
         worst = eigenvalues[np.argmax(eigenvalues.real)]
         if worst.real > 1e-9:
             where, position = _gain_field(spec, loaded, float(time))
@@ -248,6 +255,29 @@ def check_stability(spec: AnalysisSpec, loaded: LoadedYaml, model: FlightModel,
                 f"K_i = {row[pl.K_I]:.3g} 1/s, K_d = {row[pl.K_D]:.3g} s, "
                 f"μ_α/μ_β = {row[pl.MU_ALPHA] / row[pl.MU_BETA]:.3g}); raise K_p above "
                 "μ_α/μ_β and add rate gain K_d, or change the LQR weights", position)
+    step, eigenvalue, time = fastest
+    if model.dt > step:
+        raise SourceError(
+            loaded.file,
+            f"simulation.step: {format_number(model.dt, 4)} s is too coarse for RK4 on the "
+            f"fastest mode of the loop, {_describe_mode(eigenvalue, model)} at t = {time:g} s; "
+            f"the largest step that works is {format_number(_round_down(step), 3)} s "
+            "(give that or less)", loaded.position(("simulation", "step")))
+
+
+def _round_down(value: float) -> float:
+    """``value`` to 3 significant digits, rounded down (a step that still works)."""
+    scale = 10.0 ** (math.floor(math.log10(value)) - 2)
+    return math.floor(value / scale) * scale
+
+
+def _describe_mode(eigenvalue: complex, model: FlightModel) -> str:
+    size = abs(eigenvalue)
+    text = (f"λ = {eigenvalue.real:.4g}{eigenvalue.imag:+.4g}j 1/s (|λ| = {size:.4g} rad/s, "
+            f"damping {-eigenvalue.real / size:.3g})")
+    if model.actuator != pl.ACTUATOR_IDEAL and 0.5 * model.omega <= size <= 2 * model.omega:
+        text = f"the actuator mode {text}"
+    return text
 
 
 def _gain_field(spec: AnalysisSpec, loaded: LoadedYaml, time: float,
