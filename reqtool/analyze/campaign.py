@@ -352,6 +352,17 @@ def case_model(plan: CampaignPlan, index: int) -> tuple[FlightModel, float, dict
     return model, float(inputs.wind_factors[0]), shown
 
 
+def input_units(path: Path | str) -> dict[str, str]:
+    """The unit of each sampled input as ``sample_inputs`` shows it ("" dimensionless)."""
+    analysis = load_analysis(path)
+    parameters, _ = dispersion_plan(analysis.spec, analysis.source)
+    units = {}
+    for p in parameters:
+        key = p.name if p.column is None else p.name + (" ×" if p.relative else " +")
+        units[key] = p.unit
+    return units
+
+
 def run_case(path: Path | str, index: int, seed: int | None = None,
              ) -> tuple[AnalysisResult, dict[str, float]]:
     """The six steps on campaign run ``index`` alone (``reqtool analyze --case``)."""

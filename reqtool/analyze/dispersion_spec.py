@@ -98,6 +98,7 @@ class ActuatorDispersions(_Strict):
     bandwidth: Dispersion | None = None
     damping: Dispersion | None = None
     delay: Dispersion | None = None
+    rate_limit: Dispersion | None = None
 
 
 class WindDispersions(_Strict):

@@ -32,6 +32,7 @@ from reqtool.load.quantities import (
     ACCELERATION,
     ACCELERATION_PER_ANGLE,
     ANGLE,
+    ANGULAR_RATE,
     ATTITUDE_GAIN,
     DURATION,
     FREQUENCY,
@@ -66,6 +67,7 @@ KINDS: dict[str, tuple[tuple[QuantityKind, ...] | None, int | None]] = {
     "actuator.bandwidth": ((FREQUENCY,), None),
     "actuator.damping": (None, None),
     "actuator.delay": ((DURATION,), None),
+    "actuator.rate_limit": ((ANGULAR_RATE,), None),
     "wind.factor": (None, None),
 }
 
@@ -81,10 +83,12 @@ class Parameter:
     spread: float
     column: int | None  # kernel grid column for a table input
     nominal: float  # scalar inputs: the file's value (canonical unit); tables: nan
+    unit: str = ""  # of the absolute spread and of the sampled values ("" dimensionless)
 
     def describe(self) -> str:
         what = "σ" if self.distribution == "normal" else "±"
-        amount = f"{100 * self.spread:g} %" if self.relative else f"{self.spread:g}"
+        amount = (f"{100 * self.spread:g} %" if self.relative
+                  else f"{self.spread:g}{' ' + self.unit if self.unit else ''}")
         return f"{self.name}: {self.distribution} {what} {amount}"
 
 
@@ -101,6 +105,7 @@ def _nominal(spec: AnalysisSpec, name: str) -> float:
               "actuator.bandwidth": act.bandwidth.value if act.bandwidth else math.nan,
               "actuator.damping": act.damping if act.damping is not None else math.nan,
               "actuator.delay": act.delay.value if act.delay else 0.0,
+              "actuator.rate_limit": act.rate_limit.value if act.rate_limit else math.nan,
               "wind.factor": spec.wind.factor}
     return values.get(name, math.nan)
 
@@ -142,6 +147,9 @@ def _parameter(spec: AnalysisSpec, loaded: LoadedYaml, name: str, item: Dispersi
     if name == "actuator.bandwidth" and spec.actuator.bandwidth is None:
         raise _fail(loaded, (section, field), "the actuator has no bandwidth (an ideal "
                     "actuator); give actuator.bandwidth or drop this dispersion")
+    if name == "actuator.rate_limit" and spec.actuator.rate_limit is None:
+        raise _fail(loaded, (section, field), "the actuator has no rate limit; give "
+                    "actuator.rate_limit or drop this dispersion")
     if name == "actuator.damping" and spec.actuator.damping is None:
         raise _fail(loaded, (section, field), "the actuator has no damping (only a "
                     "second_order actuator has); drop this dispersion")
@@ -156,11 +164,25 @@ def _parameter(spec: AnalysisSpec, loaded: LoadedYaml, name: str, item: Dispersi
                         f"{100 * share:.3g} % of runs, a non-physical actuator; use a smaller "
                         f"spread (at most {100 * MAX_NON_PHYSICAL_SHARE:g} % of runs may be "
                         "clipped) or a uniform distribution inside (0, 2 × nominal)")
-    return Parameter(name, item.distribution, relative, value, column, nominal)
+    return Parameter(name, item.distribution, relative, value, column, nominal,
+                     _unit(name, kinds, relative))
+
+
+# The unit a table input's absolute spread is held in (the kernel's SI/rad).
+_TABLE_UNITS = {"vehicle.u": "m/s", "vehicle.Z_alpha": "m/s^2/rad",
+                "vehicle.Z_beta": "m/s^2/rad", "vehicle.mu_alpha": "1/s^2",
+                "vehicle.mu_beta": "1/s^2", "vehicle.mu_q": "1/s", "controller.K_p": "",
+                "controller.K_i": "1/s", "controller.K_d": "s"}
+
+
+def _unit(name: str, kinds: tuple[QuantityKind, ...] | None, relative: bool) -> str:
+    if name in _TABLE_UNITS:
+        return "" if relative else _TABLE_UNITS[name]
+    return kinds[0].canonical if kinds is not None else ""
 
 
 # Inputs for which zero or less is not a physical actuator (zero damping or delay is).
-_MUST_STAY_POSITIVE = ("actuator.beta_max", "actuator.bandwidth")
+_MUST_STAY_POSITIVE = ("actuator.beta_max", "actuator.bandwidth", "actuator.rate_limit")
 MAX_NON_PHYSICAL_SHARE = 1e-3
 
 
@@ -371,7 +393,7 @@ def sampled_values(parameters: list[Parameter], deltas: FloatArray) -> dict[str,
 
 
 _FLOORS = {"actuator.beta_max": 1e-9, "actuator.bandwidth": 1e-9, "actuator.damping": 0.0,
-           "actuator.delay": 0.0, "wind.factor": 0.0}
+           "actuator.delay": 0.0, "actuator.rate_limit": 1e-9, "wind.factor": 0.0}
 
 
 def apply_scalar(parameter: Parameter, delta: FloatArray) -> FloatArray:

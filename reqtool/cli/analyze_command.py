@@ -39,12 +39,14 @@ def run(args: argparse.Namespace) -> int:
     from reqtool.load.diagnostics import SourceError
 
     shown: dict[str, float] = {}
+    units: dict[str, str] = {}
     if args.case is not None:
-        from reqtool.analyze.campaign import run_case
+        from reqtool.analyze.campaign import input_units, run_case
 
         if args.case < 0:
             raise SourceError(args.path, "--case must be a run index >= 0")
         result, shown = run_case(args.path, args.case, args.seed)
+        units = input_units(args.path)
     else:
         if args.seed is not None:
             raise SourceError(args.path, "--seed only applies with --case N (a campaign "
@@ -64,11 +66,13 @@ def run(args: argparse.Namespace) -> int:
         text = json_text(result, files)
         if shown:
             data = json.loads(text)
-            data["case"] = {"index": args.case, "inputs": shown}
+            data["case"] = {"index": args.case, "inputs": shown,
+                            "input_units": {k: units.get(k, "") for k in shown}}
             text = json.dumps(data, indent=2, allow_nan=False)
     else:
         if shown:
-            text += "\n  case inputs: " + ", ".join(f"{k} {v:.6g}" for k, v in shown.items())
+            text += "\n  case inputs: " + ", ".join(
+                f"{k} {v:.6g}{' ' + units[k] if units.get(k) else ''}" for k, v in shown.items())
         text += f"\n  wrote {len(files)} files under {args.out}/"
     sys.stdout.write(text + "\n")
     return 0

@@ -110,14 +110,16 @@ def test_no_crossing_up_to_max_is_a_result_not_an_error(cli: Any, tmp_path: Path
     assert "criteria.wind_factor_search.min: the search range brackets nothing" in message
 
 
-def test_blow_up_reports_the_time(cli: Any, tmp_path: Path) -> None:
+def test_a_step_outside_rk4_stability_is_refused_before_flying(cli: Any,
+                                                                 tmp_path: Path) -> None:
     data = vls1_data()
     data["actuator"].update({"model": "second_order", "bandwidth": "11 Hz", "damping": 0.7})
     data["simulation"]["step"] = "60 ms"  # ω_n·dt = 4.1: outside RK4's stability region
     path = write_variant(tmp_path, data)
     message, line = _error(cli, path, tmp_path)
-    assert re.match(r"simulation\.step: the simulation blew up at t = \d+\.\d{3} s", message)
-    assert "reduce the step" in message
+    assert re.match(r"simulation\.step: 0\.06 s is too coarse for RK4 on the fastest mode "
+                    r"of the loop, the actuator mode λ = ", message), message
+    assert "the largest step that works is 0.0" in message
     assert line == _line_of(path, "step: 60 ms")
 
 
