@@ -8,9 +8,9 @@ grid is never copied). Per sample:
    two (numba ``prange`` over samples), and from it ``superposition.superpose``: the critical
    factor f*, ω_SR at f*, and at the sample's own factor f_s the demand max |β|, max |dβ/dt|
    and max |θ - θ_ref|;
-2. where that is exact it is the result: the flown values at f_s when β stays below β_max, the error below the limit and the
-   rate limit cannot act for f in [0, f_s] (then the saturated, rate-limited flight is the
-   linear one);
+2. where that is exact it is the result: the flown values at f_s when β stays below β_max,
+   the error below the limit and the rate limit cannot act for f in [0, f_s] (then the
+   saturated, rate-limited flight is the linear one);
 3. otherwise flights, all samples needing one in one parallel batch: the saturated and
    rate-limited flight at f_s (loss of control, flown values); the unsaturated
    rate-limited one at f_s for the demand.

@@ -18,8 +18,8 @@ import numpy.typing as npt
 from reqtool.analyze.spec import AnalysisSpec
 from reqtool.analyze.wind import WindProfile, build_wind
 from reqtool.load.diagnostics import Position, SourceError
-from reqtool.load.yaml_reader import LoadedYaml
 from reqtool.load.quantities import format_number
+from reqtool.load.yaml_reader import LoadedYaml
 from reqtool.physics import loop_integrator as li
 from reqtool.physics import pitch_loop as pl
 from reqtool.physics.step_limit import largest_stable_step
@@ -103,7 +103,8 @@ class FlightModel:
         n = wind_factors.size
         summary = np.empty((n, li.N_SUMMARY))
         trace = np.empty((self.n_steps + 1 if record else 0, n, record))
-        li.fly(self.grid, np.ascontiguousarray(self.grid[:, pl.WIND]), _ONES, _ZEROS, self.dt, self.n_steps, self.x0,
+        li.fly(self.grid, np.ascontiguousarray(self.grid[:, pl.WIND]), _ONES, _ZEROS, self.dt,
+               self.n_steps, self.x0,
                np.ascontiguousarray(wind_factors, dtype=np.float64),
                np.ascontiguousarray(beta_maxes, dtype=np.float64),
                np.ascontiguousarray(rate_limits, dtype=np.float64), self.error_limit,

@@ -1,9 +1,10 @@
 """The six steps of the paper's Section 4, automated.
 
 1. simulate without wind: max |β|;  2. with the wind (factor of the file): max |β| and
-whether control holds;  3. apply the saturation β_max;  4. the critical wind factor: the smallest factor at which the nozzle angle flown without
-saturation reaches β_max (exactly, from the superposition of the flights at factor 0 and 1,
-``superposition.superpose``, as the campaign does), and, by a coarse scan and bisection to
+whether control holds;  3. apply the saturation β_max;  4. the critical wind factor: the
+smallest factor at which the nozzle angle flown without saturation reaches β_max (exactly,
+from the superposition of the flights at factor 0 and 1, ``superposition.superpose``, as the
+campaign does), and, by a coarse scan and bisection to
 the stated resolution, the factor at which control is lost (|θ - θ_ref| above the stated
 limit, flown with saturation and the rate limit when one is given);  5. max |dβ/dt| at the
 critical factor: the minimum required slew rate ω_SR;  6. the design point

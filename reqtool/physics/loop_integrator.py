@@ -39,7 +39,6 @@ from reqtool.physics.pitch_loop import (
     ACT_1,
     ACT_2,
     ACTUATOR_IDEAL,
-    N_OUTPUTS,
     OUT_ALPHA,
     OUT_BETA,
     OUT_BETA_CMD,

@@ -94,7 +94,7 @@ class StateLayout:
 
 def state_layout(actuator: int) -> StateLayout:
     """The state layout of the loop with this actuator model."""
-    names = ("w", "theta", "q", "z") + ("beta", "beta_rate")[:actuator_states(actuator)]
+    names = ("w", "theta", "q", "z", *("beta", "beta_rate")[:actuator_states(actuator)])
     return StateLayout(actuator, names)
 
 

@@ -20,8 +20,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from reqtool.analyze import load_analysis, run_analysis
 from reqtool.analyze import campaign_kernel as ck
+from reqtool.analyze import load_analysis, run_analysis
 from reqtool.analyze.campaign import campaign_plan, evaluate_samples
 from reqtool.analyze.flight import FlightModel
 from reqtool.physics import pitch_loop as pl
