@@ -1,14 +1,15 @@
-"""Issue 5 benchmark: a 10,000-run Monte Carlo campaign vs python-control, side by side.
+"""Issues 5 and 9: a 10,000-run Monte Carlo campaign vs python-control, side by side.
 
 Flies the VLS-1 analysis (with a representative dispersions block: μ_α ±10 %, Z_α ±20 %
-uniform, μ_β ±5 %, K_p ±3 %, wind factor σ 0.3) twice: as the file flies (10-55 s, 10 ms)
-and a 100 s variant (10-110 s; the tables' end rows held). A campaign run = two linear
-flights (wind 0 and 1, integrated together in one pass; superposition gives f*, ω_SR, and
-the run's own wind) plus a third, saturated one only when the run saturates or loses
-control. python-control's
-``input_output_response`` flies the same nonlinear loop (``bench_analyze``'s model) on a
-sample of runs; its time per campaign run counts the same two flights. Targets: 10,000 runs
-in < 10 s, ≥ 200× python-control. Usage: ``python benchmarks/bench_campaign.py [--runs N]``.
+uniform, μ_β ±5 %, K_p ±3 %, wind factor σ 0.3), seed 1, as the file flies (10-55 s,
+10 ms), then with a rate limit given (1.5 °/s, the issue's example: the saturated flights
+are flown with it wherever the superposition pair cannot prove it never acts), then a
+100 s variant. Every flight goes through the one integrator (``loop_integrator.fly``).
+python-control's ``input_output_response`` flies the same 4-state loop (``bench_analyze``'s
+model) once per sampled run. Each side is the best of ``--repeat`` runs. Ratio = campaign
+runs/s × python-control seconds per flight ("throughput of one python-control run per run").
+Issue 9 targets: >= 500x without a rate limit, >= 50x with one.
+Usage: ``python benchmarks/bench_campaign.py [--runs N] [--repeat K]``.
 """
 
 from __future__ import annotations
@@ -33,12 +34,15 @@ DISPERSIONS = {
 }
 
 
-def _variant(folder: Path, end_s: float | None) -> Path:
+def _variant(folder: Path, end_s: float | None, rate_limit: str | None = None) -> Path:
     data = yaml.safe_load((ROOT / "analyses" / "vls1.yaml").read_text(encoding="utf-8"))
     data["dispersions"] = DISPERSIONS
     if end_s is not None:
         data["simulation"]["end"] = f"{end_s:g} s"
-    path = folder / f"vls1_{'file' if end_s is None else f'{end_s:g}s'}.yaml"
+    if rate_limit is not None:
+        data["actuator"]["rate_limit"] = rate_limit
+    path = folder / (f"vls1_{'file' if end_s is None else f'{end_s:g}s'}"
+                     f"{'_limited' if rate_limit else ''}.yaml")
     path.write_text(yaml.safe_dump(data, sort_keys=False, allow_unicode=True), encoding="utf-8")
     return path
 
@@ -50,34 +54,38 @@ def _python_control_seconds_per_flight(plan: object, flights: int) -> float:
 
     assert isinstance(plan, CampaignPlan)
     models = [case_model(plan, index)[:2] for index in range(flights)]
-    begin = time.perf_counter()
+    best = []
     for model, factor in models:
+        begin = time.perf_counter()
         control_response(model, factor)
-    return (time.perf_counter() - begin) / flights
+        best.append(time.perf_counter() - begin)
+    return min(best)
 
 
 def main() -> int:
     parser = argparse.ArgumentParser()
     parser.add_argument("--runs", type=int, default=10_000)
-    parser.add_argument("--control-runs", type=int, default=20)
+    parser.add_argument("--control-runs", type=int, default=5)
+    parser.add_argument("--repeat", type=int, default=3)
     args = parser.parse_args()
     from reqtool.analyze.campaign import campaign_plan, evaluate_chunk, run_campaign
 
+    cases = (("vls1.yaml as the file flies, 10-55 s", None, None, 500),
+             ("with rate_limit 1.5 deg/s", None, "1.5 deg/s", 50),
+             ("100 s flight, 10-110 s", 110.0, None, 500))
     with tempfile.TemporaryDirectory() as folder:
-        for label, end in (("as the file flies, 10-55 s", None), ("100 s flight, 10-110 s", 110.0)):
-            path = _variant(Path(folder), end)
+        for label, end, limit, target in cases:
+            path = _variant(Path(folder), end, limit)
             plan = campaign_plan(path, seed=1)
             evaluate_chunk(plan, 0, 0, 4)  # JIT (cached on disk after the first process)
-            result = run_campaign(plan, args.runs, 1000)
-            rate = result.done / result.elapsed_s
+            elapsed = min(run_campaign(plan, args.runs).elapsed_s
+                          for _ in range(args.repeat))
+            rate = args.runs / elapsed
             per_flight = _python_control_seconds_per_flight(plan, args.control_runs)
-            control_rate = 1.0 / (2 * per_flight)  # two flights per campaign run
-            print(f"{label}: {result.done} runs in {result.elapsed_s:.2f} s "
-                  f"({rate:,.0f} runs/s; target < 10 s) | python-control "
-                  f"input_output_response {per_flight * 1e3:.0f} ms/flight on "
-                  f"{args.control_runs} flights -> {control_rate:.2f} runs/s, "
-                  f"{args.runs / control_rate:,.0f} s for {args.runs} runs | ratio "
-                  f"{rate / control_rate:,.0f}x (target >= 200x)")
+            print(f"{label}: {args.runs} runs in {elapsed:.2f} s ({rate:,.0f} runs/s, best of "
+                  f"{args.repeat}) | python-control input_output_response "
+                  f"{per_flight * 1e3:.0f} ms/flight (best of {args.control_runs}) | ratio "
+                  f"{rate * per_flight:,.0f}x (target >= {target}x)", flush=True)
     return 0
 
 

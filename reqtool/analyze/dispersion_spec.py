@@ -68,7 +68,9 @@ class Dispersion(_Strict):
         if getattr(self, wanted) is None or getattr(self, other) is not None:
             raise PydanticCustomError(
                 "invalid_value", f"a {self.distribution} dispersion takes '{wanted}' "
-                f"(not '{other}')")
+                f"(not '{other}'); the valid forms are {{std: 10 %}} or {{distribution: "
+                "normal, std: 2 m/s}} (normal, σ relative or absolute) and {distribution: "
+                "uniform, half_width: 15 %} (uniform on ±half_width)")
         return self
 
     @property

@@ -75,6 +75,7 @@ class FlightModel:
     wind: WindProfile
     wind_bytes: bytes | None = None
     search: tuple[float, float, float, float] = (0.0, 10.0, 0.5, 0.01)  # min, max, scan, res.
+    notes: list[str] = field(default_factory=list)  # located warnings (tables held at ends)
     gains_designed: list[tuple[float, float, float, float]] = field(default_factory=list)
 
     def run(self, wind_factor: float, *, beta_max_deg: float | None = None,
@@ -187,11 +188,22 @@ def design_lqr_gains(spec: AnalysisSpec, wind: WindProfile) -> tuple[list[float]
     gains = np.zeros((len(schedule), 3))
     weights = np.diag([lqr.integral, lqr.attitude, lqr.rate])
     for index, row in enumerate(rows):
-        a = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [0.0, row[pl.MU_ALPHA], -row[pl.MU_Q]]])
-        b = np.array([[0.0], [0.0], [row[pl.MU_BETA]]])  # input -β
+        a, b = lqr_design_model(row)
         k, _, _ = control.lqr(a, b, weights, np.array([[lqr.nozzle]]))
         gains[index] = (k[0, 1], k[0, 0], k[0, 2])  # K_p, K_i, K_d
     return schedule, gains
+
+
+def lqr_design_model(row: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """The LQR design model at ``row``, taken from the one loop model (``pl.linear_loop``,
+    ideal actuator): the attitude rows of Eq. 15 with α ≈ Δθ (w ≈ u·θ), states (∫e, e, q),
+    input -β. So θ̈ = μ_α·e - μ_q·q - μ_β·β comes from the same equations the integrator flies.
+    """
+    lin = pl.linear_loop(row, pl.ACTUATOR_IDEAL, 0.0, 0.0)
+    pitch = lin.a[pl.Q, pl.W] * row[pl.U] + lin.a[pl.Q, pl.THETA]  # μ_α through α ≈ Δθ
+    a = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [0.0, pitch, lin.a[pl.Q, pl.Q]]])
+    b = np.array([[0.0], [0.0], [-lin.b[pl.Q, 0]]])  # input -β
+    return a, b
 
 
 def build_flight(spec: AnalysisSpec, loaded: LoadedYaml, base_dir: Path) -> FlightModel:
@@ -222,8 +234,41 @@ def build_flight(spec: AnalysisSpec, loaded: LoadedYaml, base_dir: Path) -> Flig
     if gains is not None:
         model.gains_designed = [(t, float(g[0]), float(g[1]), float(g[2]))
                                 for t, g in zip(gains[0], gains[1], strict=True)]
+    model.notes = table_notes(spec, loaded, model)
     check_stability(spec, loaded, model, wind, gains)
     return model
+
+
+def table_notes(spec: AnalysisSpec, loaded: LoadedYaml, model: FlightModel) -> list[str]:
+    """Located warnings where the flight leaves a table: the vehicle and gain tables' and
+    the wind table's end rows are held outside them (np.interp), which the output says."""
+    notes: list[str] = []
+    start, end = float(model.times[0]), float(model.times[-1])
+
+    def where(path: tuple[str | int, ...]) -> str:
+        position = loaded.position(path)
+        return f"{loaded.file}:{position.line}:{position.column}" if position else loaded.file
+
+    tables: list[tuple[str, tuple[str | int, ...], list[float]]] = [
+        ("vehicle.table", ("vehicle", "table"), [r.t.value for r in spec.vehicle.table])]
+    if spec.controller.gains is not None:
+        tables.append(("controller.gains", ("controller", "gains"),
+                       [g.t.value for g in spec.controller.gains]))
+    for name, path, times in tables:
+        if len(times) > 1 and (start < min(times) or end > max(times)):
+            notes.append(f"{where(path)}: {name} covers t = {min(times):g}-{max(times):g} s, "
+                         f"the simulation {start:g}-{end:g} s: its end rows are held outside")
+    wind = model.wind
+    if wind.points is not None and wind.points.size > 1:
+        flown = model.altitude if wind.axis == "altitude" else model.times
+        low, high = float(flown.min()), float(flown.max())
+        unit = "m" if wind.axis == "altitude" else "s"
+        first, last = float(wind.points.min()), float(wind.points.max())
+        if low < first or high > last:
+            notes.append(f"{where(('wind', 'profile'))}: the wind table covers "
+                         f"{first:g}-{last:g} {unit} of {wind.axis}, the flight "
+                         f"{low:.6g}-{high:.6g} {unit}: its end speeds are held outside")
+    return notes
 
 
 def check_stability(spec: AnalysisSpec, loaded: LoadedYaml, model: FlightModel,

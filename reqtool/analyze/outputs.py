@@ -45,7 +45,7 @@ def result_json(result: AnalysisResult, files: list[str]) -> dict[str, Any]:
         for name, run in result.runs.items()
     }
     return {"file": result.file, "analysis": result.title, "fingerprint": result.fingerprint,
-            "steps": steps, "runs": runs, "outputs": files}
+            "steps": steps, "runs": runs, "notes": list(result.model.notes), "outputs": files}
 
 
 _STATUS = {pl.STATUS_OK: "ok", pl.STATUS_LOST_CONTROL: "lost_control",
@@ -87,6 +87,7 @@ def steps_table(result: AnalysisResult) -> str:
     width = max(len(r[1]) for r in rows)
     lines = [f"{result.title}  ({result.file})", ""]
     lines += [f"  {step:<3} {what:<{width}}  {value}" for step, what, value in rows]
+    lines += [f"  note: {note}" for note in result.model.notes]
     lines += ["", f"  inputs sha256 {result.fingerprint}"]
     return "\n".join(lines)
 

@@ -47,6 +47,11 @@ PositiveLength = Annotated[Quantity, QuantityField((LENGTH,))]
 LengthNonNegative = Annotated[Quantity, QuantityField((LENGTH,), "nonnegative")]
 ZCoefficient = Annotated[
     Quantity, QuantityField((ACCELERATION_PER_ANGLE, ACCELERATION), "nonnegative")]
+# Signed: the paper's Eqs. 14-15 (+Z_β·β in dw/dt, -μ_β·β in dq/dt) act as if the control
+# force were ahead of the centre of gravity (Z_β > 0); a tail nozzle with a physically
+# consistent pair has Z_β < 0 (docs/analysis-format.md, "Sign convention").
+ZBetaCoefficient = Annotated[
+    Quantity, QuantityField((ACCELERATION_PER_ANGLE, ACCELERATION), None)]
 MuCoefficient = Annotated[Quantity, QuantityField((PER_SECOND_SQUARED,), None)]
 MuBeta = Annotated[Quantity, QuantityField((PER_SECOND_SQUARED,))]
 Damping = Annotated[Quantity, QuantityField((PER_SECOND,), "nonnegative")]
@@ -71,7 +76,10 @@ class VehicleRow(_Strict):
     t: Time
     u: Speed = Field(description="Longitudinal velocity (Eq. 14), > 0")
     Z_alpha: ZCoefficient = Field(description="Normal acceleration per angle of attack")
-    Z_beta: ZCoefficient = Field(description="Normal acceleration per nozzle angle")
+    Z_beta: ZBetaCoefficient = Field(
+        description="Normal acceleration per nozzle angle, signed: + Z_β·β in Eq. 14 as "
+        "printed (the paper's convention, > 0); a tail nozzle consistent with μ_β > 0 has "
+        "Z_β < 0")
     mu_alpha: MuCoefficient = Field(description="Pitch acceleration per α; > 0 is unstable")
     mu_beta: MuBeta = Field(description="Pitch acceleration per nozzle angle (control power)")
     mu_q: Damping = Field(description="Pitch damping (aerodynamic plus jet damping)")

@@ -53,8 +53,9 @@ class DiscreteGust:
 
 @dataclass(frozen=True, slots=True)
 class WindProfile:
-    """A wind profile at unit factor: tabulated (linear interpolation, zero outside) or
-    synthetic, plus an optional gust. ``axis`` says what the table's abscissa is."""
+    """A wind profile at unit factor: tabulated (linear interpolation; outside the table the
+    end values are held, and the analysis says so) or synthetic, plus an optional gust.
+    ``axis`` says what the table's abscissa is."""
 
     axis: str  # "altitude" (m) or "time" (s)
     points: FloatArray | None = None  # abscissa of a tabulated profile
@@ -69,7 +70,7 @@ class WindProfile:
         else:
             assert self.points is not None and self.speeds is not None
             abscissa = altitude if self.axis == "altitude" else time
-            value = np.interp(abscissa, self.points, self.speeds, left=0.0, right=0.0)
+            value = np.interp(abscissa, self.points, self.speeds)  # ends held outside
             if self.points.size == 1:
                 value = np.full_like(abscissa, self.speeds[0])
         if self.gust is not None:

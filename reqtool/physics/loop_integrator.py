@@ -85,8 +85,8 @@ N_TRACE = 3
 def _row(grid: FloatArray, wind: FloatArray, r: int, scale: FloatArray, offset: FloatArray,
          out: FloatArray) -> None:
     for c in range(grid.shape[1]):
-        value = wind[r] if c == WIND else grid[r, c]
-        out[c] = value * scale[c] + offset[c]
+        out[c] = grid[r, c] * scale[c] + offset[c]
+    out[WIND] = wind[r] * scale[WIND] + offset[WIND]
 
 
 @njit(cache=True, inline="always")
@@ -98,7 +98,7 @@ def _stage(x: FloatArray, row: FloatArray, wind_factor: float, given: bool, comm
     return loop_rates(x, row, wind_factor, u, beta_max, rate_limit, actuator, omega, zeta, dx)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _rk4(x: FloatArray, r0: FloatArray, r1: FloatArray, r2: FloatArray, wind_factor: float,
          given: bool, u1: float, u2: float, u3: float, u4: float, beta_max: float,
          rate_limit: float, actuator: int, omega: float, zeta: float, dt: float,
@@ -149,167 +149,171 @@ def fly(grid: FloatArray, wind: FloatArray, scale: FloatArray, offset: FloatArra
     Returns the last step index any flight reached.
     """
     n = wind_factors.size
+    last_any = 0
+    for i in range(n):
+        last = _fly_one(grid, wind, scale, offset, dt, n_steps, x0, wind_factors[i],
+                        beta_maxes[i], rate_limits[i], error_limit, actuator, omega, zeta,
+                        delay_steps, trace, i, summary)
+        last_any = max(last_any, last)
+    return last_any
+
+
+@njit(cache=True)
+def _fly_one(grid: FloatArray, wind: FloatArray, scale: FloatArray, offset: FloatArray,
+             dt: float, n_steps: int, x0: FloatArray, wf: float, bm: float, rl: float,
+             error_limit: float, actuator: int, omega: float, zeta: float, delay_steps: int,
+             trace: FloatArray, i: int, summary: FloatArray) -> int:
+    """Flight ``i`` of ``fly``: its locals only (no array views in the step loop)."""
     ns = x0.size
     compact = trace.shape[2] == 3
     record = trace.shape[0] > 0
-    x = np.empty((n, ns))
+    xi = np.empty(ns)
     x_new = np.empty(ns)
-    x_prev = np.zeros((n, ns))
-    f_prev = np.zeros((n, ns))
+    x_prev = np.zeros(ns)
+    f_prev = np.zeros(ns)
     k1 = np.empty(ns)
     k2 = np.empty(ns)
     k3 = np.empty(ns)
     k4 = np.empty(ns)
     xs = np.empty(ns)
-    r0 = np.empty(grid.shape[1])
-    r1 = np.empty(grid.shape[1])
-    r2 = np.empty(grid.shape[1])
-    r1_prev = np.empty(grid.shape[1])
+    columns = grid.shape[1]
+    r0 = np.empty(columns)
+    r1 = np.empty(columns)
+    r2 = np.empty(columns)
+    r1_prev = np.empty(columns)
     delayed = delay_steps > 0
-    history = np.zeros((n, n_steps + 2, 2)) if delayed else np.zeros((n, 1, 2))
-    active = np.ones(n, dtype=np.bool_)
-    tracking = np.ones(n, dtype=np.bool_)
-    ramp = np.zeros(n)  # ideal actuator, rate-limited: β while on the ramp
-    previous_beta = np.zeros(n)
-    size_1 = np.zeros(n)
-    growth = np.zeros(n, dtype=np.int64)
+    history = np.zeros((1, n_steps + 2, 2)) if delayed else np.zeros((1, 1, 2))
+    ideal_limited = actuator == ACTUATOR_IDEAL and math.isfinite(rl)
+    tracking = True
+    ramp = 0.0  # ideal actuator, rate-limited: β while on the ramp
+    previous_beta = 0.0
+    size_1 = 0.0
+    growth = 0
+    max_beta = 0.0
+    max_error = 0.0
+    max_rate = 0.0
+    max_command = 0.0
+    max_actuator_rate = 0.0
+    status = STATUS_OK
+    last = n_steps
     _row(grid, wind, 0, scale, offset, r0)
-    for i in range(n):
-        for j in range(ns):
-            x[i, j] = x0[j]
-        x[i, W] += wind_factors[i] * r0[WIND]
-        for c in range(N_SUMMARY):
-            summary[i, c] = 0.0
-        summary[i, S_LAST] = n_steps
-    last_any = 0
-    remaining = n
+    for j in range(ns):
+        xi[j] = x0[j]
+    xi[W] += wf * r0[WIND]
     for step in range(n_steps + 1):
-        if remaining == 0:
-            break
-        last_any = step
-        _row(grid, wind, 2 * step, scale, offset, r0)
-        if step < n_steps:
+        if step > 0:
+            for c in range(columns):
+                r1_prev[c] = r1[c]
+                r0[c] = r2[c]
+        finishing = step == n_steps
+        if not finishing:
             _row(grid, wind, 2 * step + 1, scale, offset, r1)
             _row(grid, wind, 2 * step + 2, scale, offset, r2)
-        for i in range(n):
-            if not active[i]:
-                continue
-            xi = x[i]
-            bm = beta_maxes[i]
-            rl = rate_limits[i]
-            wf = wind_factors[i]
-            cmd_now = controller_command(xi, r0)
-            u1 = cmd_now
-            u2 = 0.0
-            u3 = 0.0
-            u4 = 0.0
-            if delayed:
-                history[i, step, 0] = cmd_now
-                if step > 0:  # the command at the previous mid step, from the Hermite cubic
-                    loop_rates(xi, r0, wf, _delayed(history, i, step, 0, delay_steps),
-                               bm, rl, actuator, omega, zeta, k1)
-                    for j in range(ns):
-                        xs[j] = (0.5 * (x_prev[i, j] + xi[j])
-                                 + 0.125 * dt * (f_prev[i, j] - k1[j]))
-                    history[i, step - 1, 1] = controller_command(xs, r1_prev)
-                u1 = _delayed(history, i, step, 0, delay_steps)
-                u2 = _delayed(history, i, step, 1, delay_steps)
-                u3 = u2
-                u4 = _delayed(history, i, step + 1, 0, delay_steps)
-            finishing = step == n_steps
-            ideal_limited = actuator == ACTUATOR_IDEAL and math.isfinite(rl)
-            if finishing:
-                if ideal_limited and not tracking[i]:
-                    beta = loop_rates(xi, r0, wf, ramp[i], bm, rl, actuator, omega, zeta, k1)
-                else:
-                    beta = _stage(xi, r0, wf, delayed, u1, bm, rl, actuator, omega, zeta, k1)
+        cmd_now = controller_command(xi, r0)
+        u1 = cmd_now
+        u2 = 0.0
+        u3 = 0.0
+        u4 = 0.0
+        if delayed:
+            history[0, step, 0] = cmd_now
+            if step > 0:  # the command at the previous mid step, from the Hermite cubic
+                loop_rates(xi, r0, wf, _delayed(history, 0, step, 0, delay_steps), bm, rl,
+                           actuator, omega, zeta, k1)
+                for j in range(ns):
+                    xs[j] = 0.5 * (x_prev[j] + xi[j]) + 0.125 * dt * (f_prev[j] - k1[j])
+                history[0, step - 1, 1] = controller_command(xs, r1_prev)
+            u1 = _delayed(history, 0, step, 0, delay_steps)
+            u2 = _delayed(history, 0, step, 1, delay_steps)
+            u3 = u2
+            u4 = _delayed(history, 0, step + 1, 0, delay_steps)
+        if finishing:
+            if ideal_limited and not tracking:
+                beta = loop_rates(xi, r0, wf, ramp, bm, rl, actuator, omega, zeta, k1)
             else:
-                beta = math.nan
-                target = 0.0
-                if not (ideal_limited and not tracking[i]):
-                    beta = _rk4(xi, r0, r1, r2, wf, delayed, u1, u2, u3, u4, bm, rl, actuator,
-                                omega, zeta, dt, k1, k2, k3, k4, xs, x_new)
-                    if ideal_limited:  # would β move faster than the limit over this step?
-                        target = clip(u4 if delayed else controller_command(x_new, r2), bm)
-                        if abs(target - beta) > rl * dt:
-                            tracking[i] = False
-                            ramp[i] = beta
-                else:
-                    target = clip(u1, bm)
-                if ideal_limited and not tracking[i]:  # the step on the ramp
-                    start = ramp[i]
-                    s = 1.0 if target > start else (-1.0 if target < start else 0.0)
-                    middle = start + s * rl * 0.5 * dt
-                    beta = _rk4(xi, r0, r1, r2, wf, True, start, middle, middle,
-                                start + s * rl * dt, bm, rl, actuator, omega, zeta, dt, k1, k2,
-                                k3, k4, xs, x_new)
-                    ramp[i] = start + s * rl * dt
-                    after = clip(u4 if delayed else controller_command(x_new, r2), bm)
-                    if s * (ramp[i] - after) >= 0.0:  # the ramp has met the command
-                        tracking[i] = True
-            error = xi[THETA] - r0[THETA_REF]
-            command_in = u1
-            if actuator == ACTUATOR_IDEAL:
-                actuator_rate = abs(beta - previous_beta[i]) / dt if step > 0 else 0.0
-                signed_rate = (beta - previous_beta[i]) / dt if step > 0 else 0.0
+                beta = _stage(xi, r0, wf, delayed, u1, bm, rl, actuator, omega, zeta, k1)
+        else:
+            beta = math.nan
+            target = 0.0
+            if not (ideal_limited and not tracking):
+                beta = _rk4(xi, r0, r1, r2, wf, delayed, u1, u2, u3, u4, bm, rl, actuator,
+                            omega, zeta, dt, k1, k2, k3, k4, xs, x_new)
+                if ideal_limited:  # would β move faster than the limit over this step?
+                    target = clip(u4 if delayed else controller_command(x_new, r2), bm)
+                    if abs(target - beta) > rl * dt:
+                        tracking = False
+                        ramp = beta
             else:
-                signed_rate = k1[ACT_1]
-                actuator_rate = abs(signed_rate)
-            s_row = summary[i]
-            s_row[S_MAX_BETA] = max(s_row[S_MAX_BETA], abs(beta))
-            s_row[S_MAX_ERROR] = max(s_row[S_MAX_ERROR], abs(error))
-            s_row[S_MAX_COMMAND] = max(s_row[S_MAX_COMMAND], abs(command_in))
-            s_row[S_MAX_ACTUATOR_RATE] = max(s_row[S_MAX_ACTUATOR_RATE], actuator_rate)
-            if step > 0:
-                s_row[S_MAX_RATE] = max(s_row[S_MAX_RATE], abs(beta - previous_beta[i]) / dt)
-            previous_beta[i] = beta
-            if record:
-                t_row = trace[step, i]
-                if compact:
-                    t_row[TRACE_BETA] = beta
-                    t_row[TRACE_ERROR] = error
-                    t_row[TRACE_RATE] = signed_rate
-                else:
-                    t_row[OUT_BETA] = beta
-                    t_row[OUT_BETA_CMD] = command_in
-                    t_row[OUT_THETA] = xi[THETA]
-                    t_row[OUT_Q] = xi[Q]
-                    t_row[OUT_W] = xi[W]
-                    t_row[OUT_ERROR] = error
-                    t_row[OUT_ALPHA] = (xi[W] - wf * r0[WIND]) / r0[U]
-                    t_row[OUT_WIND] = wf * r0[WIND]
-            finite = math.isfinite(beta)
-            for j in range(ns):
-                if not abs(xi[j]) < BLOW_UP_BOUND:  # also catches NaN
-                    finite = False
-            size = abs(cmd_now)
-            if ns > ACT_1:
-                size += abs(xi[ACT_1])
-            if ns > ACT_2:
-                size += dt * abs(xi[ACT_2])
-            if size > RUNAWAY_FLOOR and size > RUNAWAY_RATIO * size_1[i]:
-                growth[i] += 1
+                target = clip(u1, bm)
+            if ideal_limited and not tracking:  # the step on the ramp
+                start = ramp
+                s = 1.0 if target > start else (-1.0 if target < start else 0.0)
+                middle = start + s * rl * 0.5 * dt
+                beta = _rk4(xi, r0, r1, r2, wf, True, start, middle, middle,
+                            start + s * rl * dt, bm, rl, actuator, omega, zeta, dt, k1, k2,
+                            k3, k4, xs, x_new)
+                ramp = start + s * rl * dt
+                after = clip(u4 if delayed else controller_command(x_new, r2), bm)
+                if s * (ramp - after) >= 0.0:  # the ramp has met the command
+                    tracking = True
+        error = xi[THETA] - r0[THETA_REF]
+        if actuator == ACTUATOR_IDEAL:
+            signed_rate = (beta - previous_beta) / dt if step > 0 else 0.0
+        else:
+            signed_rate = k1[ACT_1]
+        max_beta = max(max_beta, abs(beta))
+        max_error = max(max_error, abs(error))
+        max_command = max(max_command, abs(u1))
+        max_actuator_rate = max(max_actuator_rate, abs(signed_rate))
+        if step > 0:
+            max_rate = max(max_rate, abs(beta - previous_beta) / dt)
+        previous_beta = beta
+        if record:
+            if compact:
+                trace[step, i, TRACE_BETA] = beta
+                trace[step, i, TRACE_ERROR] = error
+                trace[step, i, TRACE_RATE] = signed_rate
             else:
-                growth[i] = 0
-            size_1[i] = size
-            status = STATUS_OK
-            if not finite or growth[i] >= 2:
-                status = STATUS_BLOW_UP
-            elif abs(error) > error_limit:
-                status = STATUS_LOST_CONTROL
-            if status != STATUS_OK or finishing:
-                s_row[S_STATUS] = status
-                s_row[S_LAST] = step
-                active[i] = False
-                remaining -= 1
-                continue
-            for j in range(ns):
-                x_prev[i, j] = xi[j]
-                f_prev[i, j] = k1[j]
-                xi[j] = x_new[j]
-        for c in range(grid.shape[1]):
-            r1_prev[c] = r1[c]
-    return last_any
+                trace[step, i, OUT_BETA] = beta
+                trace[step, i, OUT_BETA_CMD] = u1
+                trace[step, i, OUT_THETA] = xi[THETA]
+                trace[step, i, OUT_Q] = xi[Q]
+                trace[step, i, OUT_W] = xi[W]
+                trace[step, i, OUT_ERROR] = error
+                trace[step, i, OUT_ALPHA] = (xi[W] - wf * r0[WIND]) / r0[U]
+                trace[step, i, OUT_WIND] = wf * r0[WIND]
+        finite = math.isfinite(beta)
+        for j in range(ns):
+            if not abs(xi[j]) < BLOW_UP_BOUND:  # also catches NaN
+                finite = False
+        size = abs(cmd_now)
+        if ns > ACT_1:
+            size += abs(xi[ACT_1])
+        if ns > ACT_2:
+            size += dt * abs(xi[ACT_2])
+        if size > RUNAWAY_FLOOR and size > RUNAWAY_RATIO * size_1:
+            growth += 1
+        else:
+            growth = 0
+        size_1 = size
+        if not finite or growth >= 2:
+            status = STATUS_BLOW_UP
+        elif abs(error) > error_limit:
+            status = STATUS_LOST_CONTROL
+        if status != STATUS_OK or finishing:
+            last = step
+            break
+        for j in range(ns):
+            x_prev[j] = xi[j]
+            f_prev[j] = k1[j]
+            xi[j] = x_new[j]
+    summary[i, S_STATUS] = status
+    summary[i, S_LAST] = last
+    summary[i, S_MAX_BETA] = max_beta
+    summary[i, S_MAX_ERROR] = max_error
+    summary[i, S_MAX_RATE] = max_rate
+    summary[i, S_MAX_COMMAND] = max_command
+    summary[i, S_MAX_ACTUATOR_RATE] = max_actuator_rate
+    return last
 
 
 @njit(cache=True, inline="always")

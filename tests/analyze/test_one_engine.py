@@ -217,3 +217,55 @@ def test_linear_model_is_eqs_14_15_and_fig_2(tmp_path: Path) -> None:
     assert lin.layout.names == ("w", "theta", "q", "z", "beta")
     assert np.array_equal(pl.closed_loop_matrix(row, model.actuator, model.omega, model.zeta),
                           lin.a + lin.b @ lin.c)
+
+
+def test_signed_z_beta_both_conventions(tmp_path: Path) -> None:
+    """The paper's sign (Z_β > 0, force as if ahead of the c.g.) and a tail nozzle's
+    consistent pair (Z_β < 0) are both accepted; the sign reaches Eq. 14's B column and
+    the flight, and only through the w equation (the attitude loop barely changes)."""
+    data = vls1_data()
+    paper = load_analysis(write_variant(tmp_path, data, "paper.yaml")).model
+    for row in data["vehicle"]["table"]:
+        row["Z_beta"] = "-" + str(row["Z_beta"]).lstrip("+")
+    tail = load_analysis(write_variant(tmp_path, data, "tail.yaml")).model
+    row_p, row_t = paper.grid[400], tail.grid[400]
+    assert row_p[pl.Z_BETA] > 0 and row_t[pl.Z_BETA] == -row_p[pl.Z_BETA]
+    b_p = pl.linear_loop(row_p, pl.ACTUATOR_IDEAL, 0, 0).b[:, 0]
+    b_t = pl.linear_loop(row_t, pl.ACTUATOR_IDEAL, 0, 0).b[:, 0]
+    assert b_p[pl.W] == row_p[pl.Z_BETA] > 0 and b_t[pl.W] == row_t[pl.Z_BETA] < 0
+    assert b_p[pl.Q] == b_t[pl.Q] == -row_p[pl.MU_BETA]
+    run_p, run_t = paper.run(1.0, record=True), tail.run(1.0, record=True)
+    assert run_p.series is not None and run_t.series is not None
+    assert not np.array_equal(run_p.series[:, pl.OUT_W], run_t.series[:, pl.OUT_W])
+    assert run_t.max_beta_deg == pytest.approx(run_p.max_beta_deg, rel=0.2)
+
+
+def test_a_wind_table_is_held_at_its_end_and_the_output_says_so(cli: Any,
+                                                                tmp_path: Path) -> None:
+    """A table that stops below the flight's top altitude holds its last speed (no step to
+    zero): one more row at the same speed changes nothing; the output notes where."""
+    data = vls1_data()
+    top = max(float(str(p["h"]).split()[0]) * (1000 if "km" in str(p["h"]) else 1)
+              for p in data["trajectory"]["altitude"])
+    table = [{"h": "0 m", "speed": "0 m/s"}, {"h": "4 km", "speed": "-12 m/s"},
+             {"h": f"{top * 0.8:g} m", "speed": "-8 m/s"}]
+    data["wind"] = {"profile": {"table": table}, "factor": 1}
+    short = write_variant(tmp_path, data, "short.yaml")
+    data["wind"]["profile"]["table"] = [*table, {"h": f"{top * 2:g} m", "speed": "-8 m/s"}]
+    longer = write_variant(tmp_path, data, "longer.yaml")
+    a, b = run_analysis(short), run_analysis(longer)
+    assert a.steps.required_slew_rate_deg_s == b.steps.required_slew_rate_deg_s
+    assert a.steps.critical_wind_factor == b.steps.critical_wind_factor
+    assert any("wind table covers" in note and "held" in note for note in a.model.notes)
+    assert not any("wind table" in note for note in b.model.notes)
+    status, out, _ = cli("analyze", str(short), "--out", str(tmp_path / "out"), "--no-plots")
+    assert status == 0 and "note: " in out and "short.yaml:" in out
+
+
+def test_a_window_past_the_vehicle_table_is_a_located_note(tmp_path: Path) -> None:
+    data = vls1_data()
+    data["simulation"]["end"] = "70 s"
+    notes = load_analysis(write_variant(tmp_path, data)).model.notes
+    assert any(note.startswith(str(tmp_path / "variant.yaml") + ":") and "vehicle.table" in
+               note and "held" in note for note in notes), notes
+    assert not load_analysis(write_variant(tmp_path, vls1_data())).model.notes
