@@ -22,6 +22,7 @@ nav:
   - Reference:
       - Requirement format: reference/format.md
       - Rules: reference/rules.md
+      - Analysis file format: reference/analysis-format.md
   - Design: design.md
 validation:
   omitted_files: warn

@@ -2,6 +2,8 @@
 
 * ``<!-- reqtool:format-reference -->`` becomes the format reference, rendered from the pydantic
   models of ``reqtool.load.model`` (fields, types, canonical units, descriptions).
+* ``<!-- reqtool:analysis-reference -->`` becomes the analysis file reference, rendered from
+  the pydantic models of ``reqtool.analyze.spec`` and ``reqtool.analyze.dispersion_spec``.
 * ``<!-- reqtool:readme-section NAME -->`` becomes the section ``## NAME`` of ``README.md``.
 * ``<!-- reqtool:rule-reference -->`` becomes the rule reference: every rule of
   ``reqtool.check.rules.RULES`` with its documentation, its example document from
@@ -37,6 +39,7 @@ DOCS = Path(__file__).resolve().parents[1]
 README = DOCS.parent / "README.md"
 EXAMPLES = DOCS / "examples" / "rules"
 FORMAT_MARK = "<!-- reqtool:format-reference -->"
+ANALYSIS_MARK = "<!-- reqtool:analysis-reference -->"
 RULES_MARK = "<!-- reqtool:rule-reference -->"
 README_MARK = re.compile(r"<!-- reqtool:readme-section (.+?) -->")
 RUN_LINE = re.compile(r"^# Run: (reqtool (check|verify) (\S+\.yaml))$", re.M)
@@ -103,6 +106,9 @@ def _field_table(cls: type[BaseModel], skip: frozenset[str] = frozenset()) -> li
         if name in ("id", "derived_from"):
             text = text.replace("text", "id")
         required = "yes" if info.is_required() else "no"
+        if not info.is_required() and info.default not in (None, [], {}) and not callable(
+                info.default):
+            required += f" (default `{info.default}`)"
         lines.append(f"| `{name}` | {_cell(text)} | {unit or '—'} | {required} | "
                      f"{_cell(_description(name, info))} |")
     return lines
@@ -143,6 +149,38 @@ def format_reference() -> str:
 
 def _doc(cls: type[BaseModel]) -> str:
     return " ".join((cls.__doc__ or "").split())
+
+
+def _models_under(root: type[BaseModel]) -> list[type[BaseModel]]:
+    """``root`` and every model its fields reach, in first-reached order."""
+    found: list[type[BaseModel]] = []
+    pending: list[Any] = [root]
+    while pending:
+        annotation = pending.pop(0)
+        if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+            if annotation in found:
+                continue
+            found.append(annotation)
+            pending += [info.annotation for info in annotation.model_fields.values()]
+        else:
+            pending += list(typing.get_args(annotation))
+    return found
+
+
+def analysis_reference() -> str:
+    """The analysis file reference: every section and field, rendered from the models."""
+    from reqtool.analyze.spec import AnalysisSpec
+
+    out: list[str] = []
+    for cls in _models_under(AnalysisSpec):
+        title = "Analysis file (top level)" if cls is AnalysisSpec else cls.__name__
+        out += [f"### {cls.__name__}" if cls is not AnalysisSpec else f"### {title}", ""]
+        doc = _doc(cls)
+        if doc and not doc.startswith("!!!"):
+            out += [doc, ""]
+        out += _field_table(cls)
+        out += [""]
+    return "\n".join(out)
 
 
 # ------------------------------------------------------------------------------ rule reference
@@ -215,6 +253,8 @@ def readme_section(title: str) -> str:
 def on_page_markdown(markdown: str, page: Any, config: Any, files: Any) -> str:
     if FORMAT_MARK in markdown:
         markdown = markdown.replace(FORMAT_MARK, format_reference())
+    if ANALYSIS_MARK in markdown:
+        markdown = markdown.replace(ANALYSIS_MARK, analysis_reference())
     if RULES_MARK in markdown:
         markdown = markdown.replace(RULES_MARK, rule_reference())
     return README_MARK.sub(lambda found: readme_section(found[1]), markdown)
