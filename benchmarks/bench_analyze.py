@@ -1,12 +1,13 @@
-"""Benchmark of ``reqtool analyze`` (issue 3), side by side in one run.
+"""Benchmark of ``reqtool analyze`` (issues 3 and 9), side by side in one run.
 
-1. One 100 s flight of analyses/vls1.yaml's model at the file's step: the numba kernel
-   (``reqtool.physics.pitch_loop.simulate``) vs python-control's ``input_output_response``
-   on the same model (same equations, same interpolated coefficients, same saturation);
-   prints both times and the ratio (target >= 50x).
-2. The whole six-step analysis of analyses/vls1.yaml, warm (target < 1 s).
-3. For issue 5: 10,000 such flights through ``simulate_batch`` (numba prange over the
-   cores; target < 10 s on 2 cores).
+1. One 100 s flight of analyses/vls1.yaml's model at the file's step: the one integrator
+   (``reqtool.physics.loop_integrator.fly``, n = 1) vs python-control's
+   ``input_output_response`` on the same model (same equations, same interpolated
+   coefficients, same saturation); prints both times and the ratio (target >= 50x).
+2. The whole six-step analysis of analyses/vls1.yaml, warm in-process (target < 1 s), and
+   as a whole process (``python -m reqtool analyze``, imports and all; issue 9 target:
+   within 3x of one python-control run of the file's flight, best of 3 on both sides).
+3. For issue 5: 10,000 such flights in one batch through ``fly`` (target < 10 s).
 
 Run:  python benchmarks/bench_analyze.py
 """
@@ -16,6 +17,7 @@ from __future__ import annotations
 import copy
 import math
 import statistics
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -101,20 +103,41 @@ def main() -> None:
         warm.append(time.perf_counter() - start)
     print(f"six-step analysis of {ANALYSIS.relative_to(ROOT)}, warm (median of 5): "
           f"{statistics.median(warm) * 1e3:.0f} ms   (target < 1000 ms)")
+    file_model = run_analysis(ANALYSIS).model
+    control = min(_timed(lambda: control_response(file_model, factor)) for _ in range(3))
+    process = min(_timed(lambda: subprocess.run(
+        [sys.executable, "-m", "reqtool", "analyze", str(ANALYSIS), "--no-plots", "--out",
+         str(ROOT / "out" / "bench")], check=True, capture_output=True)) for _ in range(3))
+    print(f"six-step analysis, whole process (python -m reqtool analyze, best of 3): "
+          f"{process:.2f} s | one python-control run of the file's flight {control:.2f} s | "
+          f"{process / control:.2f}x (target <= 3x)")
     runs = 10_000
     factors = np.linspace(0.0, 4.0, runs)
     limits = np.full(runs, model.beta_max)
-    summary = np.empty((runs, 6))
-    args = (model.actuator, model.omega, model.zeta, model.delay_steps, math.inf,
-            model.error_limit)
-    pl.simulate_batch(model.grid, model.dt, model.n_steps, model.x0, factors[:2], limits[:2],
-                      *args, summary[:2])
+    free = np.full(runs, math.inf)
+    from reqtool.analyze import campaign_kernel as ck
+
+    samples = ck.Samples(
+        grid=model.grid, winds=np.ascontiguousarray(model.grid[:, pl.WIND]).reshape(1, -1),
+        profiles=np.zeros(runs, dtype=np.int64), columns=np.zeros(0, dtype=np.int64),
+        scales=np.ones((runs, 0)), offsets=np.zeros((runs, 0)), dt=model.dt,
+        n_steps=model.n_steps, x0=model.x0, wind_factors=factors, beta_maxes=limits,
+        rate_limits=free, actuator=model.actuator, omegas=np.full(runs, model.omega),
+        zetas=np.full(runs, model.zeta), delays=np.full(runs, model.delay_steps),
+        error_limit=model.error_limit, search=model.search)
+    which = np.arange(runs)
+    ck.fly_samples(samples, which[:2], factors[:2], limits[:2], free[:2])
     start = time.perf_counter()
-    pl.simulate_batch(model.grid, model.dt, model.n_steps, model.x0, factors, limits, *args,
-                      summary)
+    ck.fly_samples(samples, which, factors, limits, free)
     batch = time.perf_counter() - start
-    print(f"{runs} x {FLIGHT_S:g} s flights, simulate_batch: {batch:.2f} s   "
-          "(issue 5 target < 10 s on 2 cores)")
+    print(f"{runs} x {FLIGHT_S:g} s flights, one parallel batch (loop_integrator.fly per "
+          f"flight, prange): {batch:.2f} s   (issue 5 target < 10 s)")
+
+
+def _timed(action) -> float:  # type: ignore[no-untyped-def]
+    start = time.perf_counter()
+    action()
+    return time.perf_counter() - start
 
 
 if __name__ == "__main__":

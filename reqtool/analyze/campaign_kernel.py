@@ -32,7 +32,8 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
-from numba import njit, prange
+from numba import get_num_threads, njit, prange
+from numba.np.ufunc.parallel import get_thread_id  # numba.get_thread_id, not in numba.__all__
 
 from reqtool.analyze.factor_search import first_crossings
 from reqtool.physics import loop_integrator as li
@@ -76,7 +77,7 @@ class Samples:
     search: tuple[float, float, float, float]  # min, max, scan step, resolution
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _scaling(columns: IntArray, scales: FloatArray, offsets: FloatArray,
              ) -> tuple[FloatArray, FloatArray]:
     scale = np.ones(pl.N_COLUMNS)
@@ -87,18 +88,22 @@ def _scaling(columns: IntArray, scales: FloatArray, offsets: FloatArray,
     return scale, offset
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def _pairs(grid: FloatArray, winds: FloatArray, profiles: IntArray, columns: IntArray,
            scales: FloatArray, offsets: FloatArray, dt: float, n_steps: int, x0: FloatArray,
            wind_factors: FloatArray, beta_maxes: FloatArray, actuator: int,
            omegas: FloatArray, zetas: FloatArray, delays: IntArray, pair_ok: FloatArray,
-           superposed: FloatArray) -> None:
+           superposed: FloatArray, threads: int) -> None:
+    # One trace per thread (numba.get_thread_id() < threads), none allocated in the loop.
+    traces = np.empty((threads, n_steps + 1, 2, li.N_TRACE))
+    summaries = np.empty((threads, 2, li.N_SUMMARY))
+    factors = np.array([0.0, 1.0])
+    free = np.array([_INF, _INF])
     for i in prange(wind_factors.size):
+        t = get_thread_id()  # type: ignore[no-untyped-call]
         scale, offset = _scaling(columns, scales[i], offsets[i])
-        trace = np.empty((n_steps + 1, 2, li.N_TRACE))
-        summary = np.empty((2, li.N_SUMMARY))
-        factors = np.array([0.0, 1.0])
-        free = np.array([_INF, _INF])
+        trace = traces[t]
+        summary = summaries[t]
         li.fly(grid, winds[profiles[i]], scale, offset, dt, n_steps, x0, factors, free, free,
                _INF, actuator, omegas[i], zetas[i], delays[i], trace, summary)
         ok = (summary[0, li.S_STATUS] == pl.STATUS_OK
@@ -108,7 +113,7 @@ def _pairs(grid: FloatArray, winds: FloatArray, profiles: IntArray, columns: Int
         sp.superpose(trace, last, dt, beta_maxes[i], wind_factors[i], superposed[i])
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def _flights(grid: FloatArray, winds: FloatArray, profiles: IntArray, columns: IntArray,
              scales: FloatArray, offsets: FloatArray, dt: float, n_steps: int,
              x0: FloatArray, which: IntArray, factors: FloatArray, beta_maxes: FloatArray,
@@ -146,7 +151,7 @@ def superposed_pairs(s: Samples) -> tuple[BoolArray, FloatArray]:
     if n:
         _pairs(s.grid, s.winds, s.profiles, s.columns, s.scales, s.offsets, s.dt, s.n_steps,
                s.x0, s.wind_factors, s.beta_maxes, s.actuator, s.omegas, s.zetas, s.delays,
-               pair_ok, superposed)
+               pair_ok, superposed, get_num_threads())
     return pair_ok == 1.0, superposed
 
 

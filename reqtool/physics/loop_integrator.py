@@ -23,6 +23,9 @@ What is exact and what is approximated (classical RK4, step h):
   changes nothing, to the last bit;
 * the lagged actuators' rate limit and β_max act inside the rates (continuous clips).
 
+Compiled with numba's numpy error model (a division by zero gives inf/NaN, which the blow-up
+check catches, instead of a Python exception check in every division: 2.5x faster).
+
 A grid row is scaled as it is read, ``grid[r, c]·scale[c] + offset[c]``, with the wind
 column read from ``wind[r]`` instead (the campaign's dispersions and drawn wind profiles), so
 a dispersed grid is never copied.
@@ -81,7 +84,7 @@ TRACE_BETA, TRACE_ERROR, TRACE_RATE = range(3)
 N_TRACE = 3
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _row(grid: FloatArray, wind: FloatArray, r: int, scale: FloatArray, offset: FloatArray,
          out: FloatArray) -> None:
     for c in range(grid.shape[1]):
@@ -89,7 +92,7 @@ def _row(grid: FloatArray, wind: FloatArray, r: int, scale: FloatArray, offset: 
     out[WIND] = wind[r] * scale[WIND] + offset[WIND]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _stage(x: FloatArray, row: FloatArray, wind_factor: float, given: bool, command: float,
            beta_max: float, rate_limit: float, actuator: int, omega: float, zeta: float,
            dx: FloatArray) -> float:
@@ -98,7 +101,7 @@ def _stage(x: FloatArray, row: FloatArray, wind_factor: float, given: bool, comm
     return loop_rates(x, row, wind_factor, u, beta_max, rate_limit, actuator, omega, zeta, dx)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _rk4(x: FloatArray, r0: FloatArray, r1: FloatArray, r2: FloatArray, wind_factor: float,
          given: bool, u1: float, u2: float, u3: float, u4: float, beta_max: float,
          rate_limit: float, actuator: int, omega: float, zeta: float, dt: float,
@@ -124,7 +127,7 @@ def _rk4(x: FloatArray, r0: FloatArray, r1: FloatArray, r2: FloatArray, wind_fac
     return beta
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def fly(grid: FloatArray, wind: FloatArray, scale: FloatArray, offset: FloatArray, dt: float,
         n_steps: int, x0: FloatArray, wind_factors: FloatArray, beta_maxes: FloatArray,
         rate_limits: FloatArray, error_limit: float, actuator: int, omega: float,
@@ -158,7 +161,7 @@ def fly(grid: FloatArray, wind: FloatArray, scale: FloatArray, offset: FloatArra
     return last_any
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _fly_one(grid: FloatArray, wind: FloatArray, scale: FloatArray, offset: FloatArray,
              dt: float, n_steps: int, x0: FloatArray, wf: float, bm: float, rl: float,
              error_limit: float, actuator: int, omega: float, zeta: float, delay_steps: int,
@@ -316,7 +319,7 @@ def _fly_one(grid: FloatArray, wind: FloatArray, scale: FloatArray, offset: Floa
     return last
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _delayed(history: FloatArray, i: int, index: int, part: int, delay_steps: int) -> float:
     """The command d steps before boundary (part 0) or mid step (part 1) ``index``; before
     the start, the initial command."""

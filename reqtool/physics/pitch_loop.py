@@ -118,7 +118,7 @@ def coefficient_grid(times: FloatArray, table_times: FloatArray, table: FloatArr
     return grid
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def clip(value: float, limit: float) -> float:
     """``value`` limited to ±``limit`` (the identity for ``limit = inf``)."""
     if value > limit:
@@ -128,7 +128,7 @@ def clip(value: float, limit: float) -> float:
     return value
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def controller_command(x: FloatArray, row: FloatArray) -> float:
     """The controller's nozzle command of Fig. 2, β_cmd = K_p·(θ - θ_ref) + K_i·z + K_d·q."""
     value: float = (row[K_P] * (x[THETA] - row[THETA_REF]) + row[K_I] * x[Z_INT]
@@ -136,7 +136,7 @@ def controller_command(x: FloatArray, row: FloatArray) -> float:
     return value
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def nozzle_angle(x: FloatArray, command: float, beta_max: float, actuator: int) -> float:
     """The nozzle angle β (rad) with the actuator's input ``command``: the clipped command for
     the ideal actuator, the (clipped) actuator state for the lagged ones."""
@@ -145,7 +145,7 @@ def nozzle_angle(x: FloatArray, command: float, beta_max: float, actuator: int) 
     return clip(x[ACT_1], beta_max)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def loop_rates(x: FloatArray, row: FloatArray, wind_factor: float, command: float,
                beta_max: float, rate_limit: float, actuator: int, omega: float, zeta: float,
                dx: FloatArray) -> float:
@@ -172,7 +172,7 @@ def loop_rates(x: FloatArray, row: FloatArray, wind_factor: float, command: floa
     return beta
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _rates_at(x: FloatArray, row: FloatArray, wind_factor: float, command: float,
               actuator: int, omega: float, zeta: float) -> FloatArray:
     dx = np.zeros(x.size)
@@ -180,7 +180,7 @@ def _rates_at(x: FloatArray, row: FloatArray, wind_factor: float, command: float
     return dx
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _command_at(x: FloatArray, row: FloatArray) -> float:
     return controller_command(x, row)
 

@@ -33,7 +33,7 @@ from reqtool.physics.pitch_loop import FloatArray
 N_SUPERPOSED = 7
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def superpose(trace: FloatArray, last: int, dt: float, beta_max: float, factor: float,
               out: FloatArray) -> None:
     """From ``trace`` ((≥ last + 1, 2, N_TRACE): the flights at factor 0 and 1, unsaturated,
