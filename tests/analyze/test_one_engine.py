@@ -269,3 +269,53 @@ def test_a_window_past_the_vehicle_table_is_a_located_note(tmp_path: Path) -> No
     assert any(note.startswith(str(tmp_path / "variant.yaml") + ":") and "vehicle.table" in
                note and "held" in note for note in notes), notes
     assert not load_analysis(write_variant(tmp_path, vls1_data())).model.notes
+
+
+def test_ideal_actuator_rate_limit_against_solve_ivp(tmp_path: Path) -> None:
+    """The ideal actuator's rate limit (tracking/ramp switched at step boundaries) against
+    solve_ivp (LSODA, rtol 1e-8) on a rate-limited 300 Hz lag, the ideal actuator's limit:
+    within 0.03° of β and θ over VLS-1 at factor 3 with 1.5 °/s, where the limit acts
+    (without it the flight differs by more than 0.1°)."""
+    data = vls1_data()
+    data["actuator"]["rate_limit"] = "1.5 deg/s"
+    model = load_analysis(write_variant(tmp_path, data)).model
+    factor, limit, beta_max = 3.0, model.rate_limit, model.beta_max
+    half = model.times[0] + 0.5 * model.dt * np.arange(model.grid.shape[0])
+    grid, omega = model.grid, 2 * math.pi * 300.0
+
+    def coefficients(t: float) -> np.ndarray:
+        k = min(max(int((t - half[0]) / (half[1] - half[0])), 0), half.size - 2)
+        s = (t - half[k]) / (half[k + 1] - half[k])
+        return np.asarray(grid[k] * (1 - s) + grid[k + 1] * s)
+
+    def command(x: np.ndarray, c: np.ndarray) -> float:
+        value = c[pl.K_P] * (x[1] - c[pl.THETA_REF]) + c[pl.K_I] * x[3] + c[pl.K_D] * x[2]
+        return float(min(beta_max, max(-beta_max, value)))
+
+    def rhs(t: float, x: np.ndarray) -> list[float]:
+        c = coefficients(t)
+        alpha = (x[0] - factor * c[pl.WIND]) / c[pl.U]
+        g, theta_0 = c[pl.GRAVITY], c[pl.THETA_0]
+        return [-c[pl.Z_ALPHA] * alpha + c[pl.Z_BETA] * x[4] - g * math.sin(theta_0)
+                - g * math.cos(theta_0) * (x[1] - theta_0) + c[pl.U] * x[2],
+                x[2], -c[pl.MU_Q] * x[2] + c[pl.MU_ALPHA] * alpha - c[pl.MU_BETA] * x[4],
+                x[1] - c[pl.THETA_REF],
+                min(limit, max(-limit, omega * (command(x, c) - x[4])))]
+
+    start = np.array([factor * grid[0, pl.WIND], model.x0[pl.THETA], 0.0, 0.0, 0.0])
+    start[4] = command(start, coefficients(model.times[0]))
+    solution = solve_ivp(rhs, (model.times[0], model.times[-1]), start, method="LSODA",
+                         t_eval=model.times, rtol=1e-8, atol=1e-11, max_step=0.01)
+    assert solution.success
+    limited = model.run(factor, rate_limited=True, record=True)
+    free = model.run(factor, record=True)
+    assert limited.series is not None and free.series is not None
+    assert limited.status == pl.STATUS_OK and limited.max_rate_deg_s <= 1.5 * (1 + 1e-9)
+    for run, bound in ((limited, 0.03), (free, None)):
+        assert run.series is not None
+        d_beta = np.max(np.abs(np.degrees(run.series[:, pl.OUT_BETA] - solution.y[4])))
+        d_theta = np.max(np.abs(np.degrees(run.series[:, pl.OUT_THETA] - solution.y[1])))
+        if bound is None:
+            assert max(d_beta, d_theta) > 0.1
+        else:
+            assert d_beta < bound and d_theta < bound, (d_beta, d_theta)
