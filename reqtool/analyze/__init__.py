@@ -17,6 +17,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
+from reqtool.analyze.dispersions import check_dispersions
 from reqtool.analyze.flight import FlightModel, Run, build_flight
 from reqtool.analyze.six_steps import (
     SixSteps,
@@ -73,6 +74,8 @@ def load_analysis(path: Path | str, display: str | None = None) -> LoadedAnalysi
     """Validate an analysis file and build its flight model (SourceError on bad input)."""
     path = Path(path)
     spec, loaded = load_spec(path, display=display)
+    if spec.dispersions is not None:
+        check_dispersions(spec, loaded)
     model = build_flight(spec, loaded, path.parent)
     digest = hashlib.sha256()
     try:

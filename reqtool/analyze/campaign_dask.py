@@ -17,7 +17,7 @@ import threading
 from collections.abc import Callable
 from typing import Any
 
-from reqtool.analyze.campaign import (
+from reqtool.analyze.campaign_chunks import (
     CampaignError,
     CampaignPlan,
     CampaignResult,

@@ -255,7 +255,7 @@ def _correlation_factor(parameters: list[Parameter], names: list[str],
 
 
 def check_dispersions(spec: AnalysisSpec, loaded: LoadedYaml) -> None:
-    """Validate the ``dispersions:`` section (called by ``load_spec``). A CSV profile's file
+    """Validate the ``dispersions:`` section (called by ``load_analysis``). A CSV profile's file
     is read, and checked, when a campaign is planned (``campaign.campaign_plan``)."""
     profile_candidates(spec, loaded)
     dispersion_plan(spec, loaded)

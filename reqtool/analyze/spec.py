@@ -306,11 +306,7 @@ def load_spec(path: Path | str, display: str | None = None) -> tuple[AnalysisSpe
     except ValidationError as exc:
         raise _source_error(exc, loaded) from None
     check_tables(spec, loaded)
-    if spec.dispersions is not None:
-        from reqtool.analyze.dispersions import check_dispersions
-
-        check_dispersions(spec, loaded)
-    return spec, loaded
+    return spec, loaded  # the dispersions: section is checked by load_analysis
 
 
 def _source_error(exc: ValidationError, loaded: LoadedYaml) -> SourceError:
