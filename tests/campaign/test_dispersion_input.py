@@ -129,3 +129,44 @@ def test_a_campaign_needs_a_dispersions_section(cli: Any, tmp_path: Path) -> Non
     status, _, err = cli("campaign", str(write_variant(tmp_path, data)), "--runs", "10")
     assert status == 2 and "no 'dispersions:' section" in err
     assert LOCATION.match(err.strip()) is not None
+
+
+def test_the_error_for_a_wrong_spread_key_lists_the_valid_forms(cli: Any,
+                                                                tmp_path: Path) -> None:
+    path = campaign_file(tmp_path, {"runs": 10, "vehicle": {"mu_alpha": {"half_width": "15 %"}}})
+    message, _ = _error(cli, path)
+    assert "a normal dispersion takes 'std'" in message
+    assert "distribution: uniform, half_width: 15 %" in message and "{std: 10 %}" in message
+
+
+def test_rate_limit_is_dispersible_and_the_case_keeps_units(cli: Any, tmp_path: Path) -> None:
+    """actuator.rate_limit takes a dispersion; runs fly their own limit, and `--case` and the
+    campaign's description print every figure with its unit."""
+    import numpy as np
+
+    from reqtool.analyze.campaign import campaign_plan, sample_inputs
+    from tests.analyze.helpers import vls1_data, write_variant
+
+    data = vls1_data()
+    data["actuator"]["rate_limit"] = "2 deg/s"
+    data["dispersions"] = {"runs": 6, "seed": 2, "actuator": {
+        "rate_limit": {"std": "0.5 deg/s"}, "delay": {"distribution": "uniform",
+                                                    "half_width": "0.01 s"}}}
+    path = write_variant(tmp_path, data)
+    plan = campaign_plan(path)
+    inputs = sample_inputs(plan, 0, 6)
+    limits = np.degrees(inputs.rate_limits)
+    assert np.allclose(limits, inputs.shown["actuator.rate_limit"]) and np.std(limits) > 0.1
+    described = [p.describe() for p in plan.parameters]
+    assert "actuator.rate_limit: normal σ 0.5 deg/s" in described
+    assert "actuator.delay: uniform ± 0.01 s" in described
+    status, out, err = cli("analyze", str(path), "--case", "1", "--out",
+                           str(tmp_path / "out"), "--no-plots")
+    assert status == 0, err
+    inputs_line = next(line for line in out.splitlines() if "case inputs:" in line)
+    assert re.search(r"actuator\.rate_limit [0-9.]+ deg/s", inputs_line), inputs_line
+    assert re.search(r"actuator\.delay [0-9.e-]+ s", inputs_line), inputs_line
+    data["dispersions"]["actuator"] = {"rate_limit": {"std": "10 %"}}
+    del data["actuator"]["rate_limit"]
+    status, _, err = cli("campaign", str(write_variant(tmp_path, data, "none.yaml")))
+    assert status == 2 and "the actuator has no rate limit" in err
