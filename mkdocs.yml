@@ -29,6 +29,7 @@ nav:
       - Requirement format: reference/format.md
       - Prose requirements: reference/prose.md
       - Rules: reference/rules.md
+      - Analysis file format: reference/analysis-format.md
       - Word, ReqIF and Excel documents: reference/documents.md
       - Editors: reference/editors.md
   - Design: design.md

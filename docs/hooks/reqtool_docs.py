@@ -9,6 +9,8 @@ Each generated part of a page sits between a start and an end marker::
 
 * ``reqtool:format-reference`` is the format reference, rendered from the pydantic models of
   ``reqtool.load.model`` (fields, types, canonical units, descriptions).
+* ``reqtool:analysis-reference`` is the analysis file reference, rendered from the pydantic
+  models of ``reqtool.analyze.spec`` and ``reqtool.analyze.dispersion_spec``.
 * ``reqtool:readme-section NAME`` is the section ``## NAME`` of ``README.md``.
 * ``reqtool:rule-reference`` is the rule reference: every rule of ``reqtool.check.rules.RULES``
   with its documentation, its example document from ``docs/examples/rules/<rule>.yaml`` and
@@ -43,11 +45,12 @@ from reqtool.load.model import QuantityField
 from reqtool.load.quantities import KINDS
 
 DOCS = Path(__file__).resolve().parents[1]
-GENERATED_PAGES = ("reference/format.md", "reference/rules.md", "design.md")
+GENERATED_PAGES = ("reference/format.md", "reference/rules.md", "reference/analysis-format.md",
+                   "design.md")
 README = DOCS.parent / "README.md"
 EXAMPLES = DOCS / "examples" / "rules"
-START = re.compile(r"^<!-- reqtool:(format-reference|rule-reference|readme-section [^>]+?) -->\n",
-                   re.M)
+START = re.compile(r"^<!-- reqtool:(format-reference|analysis-reference|rule-reference"
+                   r"|readme-section [^>]+?) -->\n", re.M)
 RUN_LINE = re.compile(r"^# Run: (reqtool (check|verify) (\S+\.yaml))$", re.M)
 INFO_RULES = frozenset(name for name, rule in RULES.items() if rule.severity.label == "info")
 
@@ -112,6 +115,9 @@ def _field_table(cls: type[BaseModel], skip: frozenset[str] = frozenset()) -> li
         if name in ("id", "derived_from"):
             text = text.replace("text", "id")
         required = "yes" if info.is_required() else "no"
+        if not info.is_required() and info.default not in (None, [], {}) and not callable(
+                info.default):
+            required += f" (default `{info.default}`)"
         lines.append(f"| `{name}` | {_cell(text)} | {unit or '—'} | {required} | "
                      f"{_cell(_description(name, info))} |")
     return lines
@@ -160,6 +166,38 @@ def format_reference() -> str:
 
 def _doc(cls: type[BaseModel]) -> str:
     return " ".join((cls.__doc__ or "").split())
+
+
+def _models_under(root: type[BaseModel]) -> list[type[BaseModel]]:
+    """``root`` and every model its fields reach, in first-reached order."""
+    found: list[type[BaseModel]] = []
+    pending: list[Any] = [root]
+    while pending:
+        annotation = pending.pop(0)
+        if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+            if annotation in found:
+                continue
+            found.append(annotation)
+            pending += [info.annotation for info in annotation.model_fields.values()]
+        else:
+            pending += list(typing.get_args(annotation))
+    return found
+
+
+def analysis_reference() -> str:
+    """The analysis file reference: every section and field, rendered from the models."""
+    from reqtool.analyze.spec import AnalysisSpec
+
+    out: list[str] = []
+    for cls in _models_under(AnalysisSpec):
+        title = "Analysis file (top level)" if cls is AnalysisSpec else cls.__name__
+        out += [f"### {cls.__name__}" if cls is not AnalysisSpec else f"### {title}", ""]
+        doc = _doc(cls)
+        if doc and not doc.startswith("!!!"):
+            out += [doc, ""]
+        out += _field_table(cls)
+        out += [""]
+    return "\n".join(out)
 
 
 # ------------------------------------------------------------------------------ rule reference
@@ -238,6 +276,8 @@ def generated(what: str) -> str:
         return format_reference()
     if what == "rule-reference":
         return rule_reference()
+    if what == "analysis-reference":
+        return analysis_reference()
     return readme_section(what.removeprefix("readme-section "))
 
 

@@ -18,8 +18,11 @@ import numpy.typing as npt
 from reqtool.analyze.spec import AnalysisSpec
 from reqtool.analyze.wind import WindProfile, build_wind
 from reqtool.load.diagnostics import Position, SourceError
+from reqtool.load.quantities import format_number
 from reqtool.load.yaml_reader import LoadedYaml
+from reqtool.physics import loop_integrator as li
 from reqtool.physics import pitch_loop as pl
+from reqtool.physics.step_limit import largest_stable_step
 
 FloatArray = npt.NDArray[np.float64]
 DEG = math.pi / 180.0
@@ -71,6 +74,8 @@ class FlightModel:
     altitude: FloatArray  # m, at step boundaries
     wind: WindProfile
     wind_bytes: bytes | None = None
+    search: tuple[float, float, float, float] = (0.0, 10.0, 0.5, 0.01)  # min, max, scan, res.
+    notes: list[str] = field(default_factory=list)  # located warnings (tables held at ends)
     gains_designed: list[tuple[float, float, float, float]] = field(default_factory=list)
 
     def run(self, wind_factor: float, *, beta_max_deg: float | None = None,
@@ -80,17 +85,43 @@ class FlightModel:
         beta_max = math.inf if not saturate else (
             self.beta_max if beta_max_deg is None else beta_max_deg * DEG)
         rate = self.rate_limit if rate_limited else math.inf
-        out = np.empty((self.n_steps + 1 if record else 1, pl.N_OUTPUTS))
-        status, last, mb, me, mr, mc = pl.simulate(
-            self.grid, self.dt, self.n_steps, self.x0, float(wind_factor), beta_max,
-            self.actuator, self.omega, self.zeta, self.delay_steps, rate, self.error_limit,
-            out, record)
-        result = Run(float(wind_factor), beta_max / DEG, int(status), float(self.times[last]),
-                     mb / DEG, me / DEG, mr / DEG, mc / DEG)
+        summary, trace = self.fly(np.array([float(wind_factor)]), np.array([beta_max]),
+                                  np.array([rate]), record=pl.N_OUTPUTS if record else 0)
+        status, last = int(summary[0, li.S_STATUS]), int(summary[0, li.S_LAST])
+        result = Run(float(wind_factor), beta_max / DEG, status, float(self.times[last]),
+                     summary[0, li.S_MAX_BETA] / DEG, summary[0, li.S_MAX_ERROR] / DEG,
+                     summary[0, li.S_MAX_RATE] / DEG, summary[0, li.S_MAX_COMMAND] / DEG)
         if record:
             result.times = self.times[: last + 1]
-            result.series = out[: last + 1]
+            result.series = np.ascontiguousarray(trace[: last + 1, 0])
         return result
+
+    def fly(self, wind_factors: FloatArray, beta_maxes: FloatArray, rate_limits: FloatArray,
+            record: int = 0) -> tuple[FloatArray, FloatArray]:
+        """A batch of flights through the one integrator (``loop_integrator.fly``): the
+        per-flight summary (n, N_SUMMARY) and trace ((n_steps + 1, n, record) columns, or
+        empty for ``record = 0``), SI/rad."""
+        n = wind_factors.size
+        summary = np.empty((n, li.N_SUMMARY))
+        trace = np.empty((self.n_steps + 1 if record else 0, n, record))
+        li.fly(self.grid, np.ascontiguousarray(self.grid[:, pl.WIND]), _ONES, _ZEROS, self.dt,
+               self.n_steps, self.x0,
+               np.ascontiguousarray(wind_factors, dtype=np.float64),
+               np.ascontiguousarray(beta_maxes, dtype=np.float64),
+               np.ascontiguousarray(rate_limits, dtype=np.float64), self.error_limit,
+               self.actuator, self.omega, self.zeta, self.delay_steps, trace, summary)
+        return summary, trace
+
+
+_ONES = np.ones(pl.N_COLUMNS)
+_ZEROS = np.zeros(pl.N_COLUMNS)
+
+
+def _initial_state(actuator: int, theta_ref: float) -> FloatArray:
+    """At rest on the pitch program, α = 0, actuator at zero (``pitch_loop.state_layout``)."""
+    x0 = np.zeros(pl.state_layout(actuator).n_states)
+    x0[pl.THETA] = theta_ref
+    return x0
 
 
 def _interp(times: FloatArray, points: list[float], values: list[float]) -> FloatArray:
@@ -157,11 +188,22 @@ def design_lqr_gains(spec: AnalysisSpec, wind: WindProfile) -> tuple[list[float]
     gains = np.zeros((len(schedule), 3))
     weights = np.diag([lqr.integral, lqr.attitude, lqr.rate])
     for index, row in enumerate(rows):
-        a = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [0.0, row[pl.MU_ALPHA], -row[pl.MU_Q]]])
-        b = np.array([[0.0], [0.0], [row[pl.MU_BETA]]])  # input -β
+        a, b = lqr_design_model(row)
         k, _, _ = control.lqr(a, b, weights, np.array([[lqr.nozzle]]))
         gains[index] = (k[0, 1], k[0, 0], k[0, 2])  # K_p, K_i, K_d
     return schedule, gains
+
+
+def lqr_design_model(row: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """The LQR design model at ``row``, taken from the one loop model (``pl.linear_loop``,
+    ideal actuator): the attitude rows of Eq. 15 with α ≈ Δθ (w ≈ u·θ), states (∫e, e, q),
+    input -β. So θ̈ = μ_α·e - μ_q·q - μ_β·β comes from the same equations the integrator flies.
+    """
+    lin = pl.linear_loop(row, pl.ACTUATOR_IDEAL, 0.0, 0.0)
+    pitch = lin.a[pl.Q, pl.W] * row[pl.U] + lin.a[pl.Q, pl.THETA]  # μ_α through α ≈ Δθ
+    a = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [0.0, pitch, lin.a[pl.Q, pl.Q]]])
+    b = np.array([[0.0], [0.0], [-lin.b[pl.Q, 0]]])  # input -β
+    return a, b
 
 
 def build_flight(spec: AnalysisSpec, loaded: LoadedYaml, base_dir: Path) -> FlightModel:
@@ -176,9 +218,10 @@ def build_flight(spec: AnalysisSpec, loaded: LoadedYaml, base_dir: Path) -> Flig
     gains = design_lqr_gains(spec, wind) if spec.controller.lqr is not None else None
     grid = np.ascontiguousarray(coefficient_rows(spec, half, wind, gains))
     act = spec.actuator
+    search = spec.criteria.wind_factor_search
     model = FlightModel(
         times=times, grid=grid, dt=dt, n_steps=n_steps,
-        x0=np.array([0.0, grid[0, pl.THETA_REF], 0.0, 0.0, 0.0, 0.0]),
+        x0=_initial_state(_ACTUATORS[act.model], float(grid[0, pl.THETA_REF])),
         actuator=_ACTUATORS[act.model],
         omega=2 * math.pi * act.bandwidth.value if act.bandwidth is not None else 0.0,
         zeta=act.damping if act.damping is not None else 0.0,
@@ -186,12 +229,46 @@ def build_flight(spec: AnalysisSpec, loaded: LoadedYaml, base_dir: Path) -> Flig
         rate_limit=act.rate_limit.value * DEG if act.rate_limit is not None else math.inf,
         error_limit=spec.criteria.attitude_error_limit.value * DEG,
         beta_max=act.beta_max.value * DEG,
-        altitude=_altitude(spec, times), wind=wind, wind_bytes=wind_bytes)
+        altitude=_altitude(spec, times), wind=wind, wind_bytes=wind_bytes,
+        search=(search.min, search.max, search.scan_step, search.resolution))
     if gains is not None:
         model.gains_designed = [(t, float(g[0]), float(g[1]), float(g[2]))
                                 for t, g in zip(gains[0], gains[1], strict=True)]
+    model.notes = table_notes(spec, loaded, model)
     check_stability(spec, loaded, model, wind, gains)
     return model
+
+
+def table_notes(spec: AnalysisSpec, loaded: LoadedYaml, model: FlightModel) -> list[str]:
+    """Located warnings where the flight leaves a table: the vehicle and gain tables' and
+    the wind table's end rows are held outside them (np.interp), which the output says."""
+    notes: list[str] = []
+    start, end = float(model.times[0]), float(model.times[-1])
+
+    def where(path: tuple[str | int, ...]) -> str:
+        position = loaded.position(path)
+        return f"{loaded.file}:{position.line}:{position.column}" if position else loaded.file
+
+    tables: list[tuple[str, tuple[str | int, ...], list[float]]] = [
+        ("vehicle.table", ("vehicle", "table"), [r.t.value for r in spec.vehicle.table])]
+    if spec.controller.gains is not None:
+        tables.append(("controller.gains", ("controller", "gains"),
+                       [g.t.value for g in spec.controller.gains]))
+    for name, path, times in tables:
+        if len(times) > 1 and (start < min(times) or end > max(times)):
+            notes.append(f"{where(path)}: {name} covers t = {min(times):g}-{max(times):g} s, "
+                         f"the simulation {start:g}-{end:g} s: its end rows are held outside")
+    wind = model.wind
+    if wind.points is not None and wind.points.size > 1:
+        flown = model.altitude if wind.axis == "altitude" else model.times
+        low, high = float(flown.min()), float(flown.max())
+        unit = "m" if wind.axis == "altitude" else "s"
+        first, last = float(wind.points.min()), float(wind.points.max())
+        if low < first or high > last:
+            notes.append(f"{where(('wind', 'profile'))}: the wind table covers "
+                         f"{first:g}-{last:g} {unit} of {wind.axis}, the flight "
+                         f"{low:.6g}-{high:.6g} {unit}: its end speeds are held outside")
+    return notes
 
 
 def check_stability(spec: AnalysisSpec, loaded: LoadedYaml, model: FlightModel,
@@ -206,9 +283,14 @@ def check_stability(spec: AnalysisSpec, loaded: LoadedYaml, model: FlightModel,
         points.update(g.t.value for g in spec.controller.gains)
     checked = np.array(sorted(p for p in points if start <= p <= end))
     rows = coefficient_rows(spec, checked, wind, gains)
+    fastest: tuple[float, complex, float] = (math.inf, 0j, 0.0)
     for time, row in zip(checked, rows, strict=True):
         eigenvalues = np.linalg.eigvals(pl.closed_loop_matrix(row, model.actuator, model.omega,
                                                               model.zeta))
+        for eigenvalue in eigenvalues:
+            step = largest_stable_step(complex(eigenvalue))
+            if step < fastest[0]:
+                fastest = (step, complex(eigenvalue), float(time))
         worst = eigenvalues[np.argmax(eigenvalues.real)]
         if worst.real > 1e-9:
             where, position = _gain_field(spec, loaded, float(time))
@@ -219,6 +301,29 @@ def check_stability(spec: AnalysisSpec, loaded: LoadedYaml, model: FlightModel,
                 f"K_i = {row[pl.K_I]:.3g} 1/s, K_d = {row[pl.K_D]:.3g} s, "
                 f"μ_α/μ_β = {row[pl.MU_ALPHA] / row[pl.MU_BETA]:.3g}); raise K_p above "
                 "μ_α/μ_β and add rate gain K_d, or change the LQR weights", position)
+    step, eigenvalue, time = fastest
+    if model.dt > step:
+        raise SourceError(
+            loaded.file,
+            f"simulation.step: {format_number(model.dt, 4)} s is too coarse for RK4 on the "
+            f"fastest mode of the loop, {_describe_mode(eigenvalue, model)} at t = {time:g} s; "
+            f"the largest step that works is {format_number(_round_down(step), 3)} s "
+            "(give that or less)", loaded.position(("simulation", "step")))
+
+
+def _round_down(value: float) -> float:
+    """``value`` to 3 significant digits, rounded down (a step that still works)."""
+    scale = 10.0 ** (math.floor(math.log10(value)) - 2)
+    return math.floor(value / scale) * scale
+
+
+def _describe_mode(eigenvalue: complex, model: FlightModel) -> str:
+    size = abs(eigenvalue)
+    text = (f"λ = {eigenvalue.real:.4g}{eigenvalue.imag:+.4g}j 1/s (|λ| = {size:.4g} rad/s, "
+            f"damping {-eigenvalue.real / size:.3g})")
+    if model.actuator != pl.ACTUATOR_IDEAL and 0.5 * model.omega <= size <= 2 * model.omega:
+        text = f"the actuator mode {text}"
+    return text
 
 
 def _gain_field(spec: AnalysisSpec, loaded: LoadedYaml, time: float,
