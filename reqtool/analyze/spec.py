@@ -19,6 +19,12 @@ from pydantic import BaseModel, ConfigDict, Field, StrictStr, ValidationError, m
 from pydantic_core import PydanticCustomError
 
 from reqtool.analyze.dispersion_spec import Dispersions, WindDispersions
+from reqtool.analyze.stability_spec import (
+    BendingModeSpec,
+    FilterSpec,
+    StabilitySpec,
+    check_stability_inputs,
+)
 from reqtool.load.diagnostics import Position, SourceError
 from reqtool.load.model import QuantityField
 from reqtool.load.quantities import (
@@ -121,6 +127,8 @@ class LqrWeights(_Strict):
 class Controller(_Strict):
     gains: list[GainRow] | None = None
     lqr: LqrWeights | None = None
+    filters: list[FilterSpec] | None = Field(
+        None, description="Bending filters in the command path, in order (stability_spec.py)")
 
     @model_validator(mode="after")
     def _one_design(self) -> Controller:
@@ -285,6 +293,10 @@ class AnalysisSpec(_Strict):
     criteria: Criteria
     dispersions: Dispersions | None = Field(
         None, description="Monte Carlo inputs of `reqtool campaign` (dispersion_spec.py)")
+    bending: list[BendingModeSpec] | None = Field(
+        None, description="Bending modes of the flexible body (stability_spec.py)")
+    stability: StabilitySpec | None = Field(
+        None, description="Frozen-time margins and the derived actuator bandwidth")
 
 
 def load_spec(path: Path | str, display: str | None = None) -> tuple[AnalysisSpec, LoadedYaml]:
@@ -298,6 +310,7 @@ def load_spec(path: Path | str, display: str | None = None) -> tuple[AnalysisSpe
     except ValidationError as exc:
         raise _source_error(exc, loaded) from None
     check_tables(spec, loaded)
+    check_stability_inputs(spec.bending, spec.controller.filters, spec.stability, loaded)
     if spec.dispersions is not None:
         from reqtool.analyze.dispersions import check_dispersions
 

@@ -271,3 +271,4 @@ ACCELERATION_PER_ANGLE = QuantityKind("acceleration per angle", "m/s**2/rad", " 
 PER_SECOND_SQUARED = QuantityKind("per second squared", "1/s**2", " 1/s²", "8.2 1/s^2")
 PER_SECOND = QuantityKind("per second", "1/s", " 1/s", "0.02 1/s")
 ATTITUDE_GAIN = QuantityKind("attitude gain", "deg/deg", " °/°", "1.2 deg/deg")
+ANGLE_PER_LENGTH = QuantityKind("angle per length", "rad/m", " rad/m", "0.08 rad/m")

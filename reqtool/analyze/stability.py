@@ -1,0 +1,256 @@
+"""Step 7: stability margins at frozen flight times and the actuator bandwidth they need.
+
+At each frozen time the coefficient row of the flight model (the same rows the kernel flies)
+gives the linear loop of ``reqtool.physics.linear_loop``: rigid body (Eqs. 14-15), bending
+modes, control law (Fig. 2), the command filters and the actuator with its exact delay. The
+loop broken at the nozzle command gives the margins (``reqtool.physics.margins``); the
+closed-loop eigenvalues (delay as a Padé approximant) say whether the loop is stable.
+Then, over all times, the derived requirement: the smallest actuator bandwidth (the file's
+model and damping; second order with ζ = 0.7 for an ideal actuator) at which every
+criterion holds at every time, by a logarithmic scan plus bisection to 1 %, the largest one
+when a bending criterion bounds it from above, and the largest transport delay.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import numpy.typing as npt
+
+from reqtool.analyze.flight import FlightModel, coefficient_rows
+from reqtool.analyze.spec import AnalysisSpec
+from reqtool.analyze.stability_spec import FilterSpec, StabilityCriteria
+from reqtool.load.diagnostics import SourceError
+from reqtool.load.yaml_reader import LoadedYaml
+from reqtool.physics import linear_loop as ll
+from reqtool.physics import margins as mg
+from reqtool.physics import pitch_loop as pl
+
+FloatArray = npt.NDArray[np.float64]
+ComplexArray = npt.NDArray[np.complex128]
+TWO_PI = 2.0 * math.pi
+SEARCH_ZETA = 0.7  # damping of the second-order actuator searched for an ideal one
+SEARCH_POINTS = 25
+RELATIVE_RESOLUTION = 0.01
+DEFAULT_SEARCH_HZ = (0.1, 100.0)
+STABLE_TOLERANCE = 1e-9  # 1/s: a real part above this is unstable
+
+
+@dataclass(frozen=True, slots=True)
+class ActuatorCase:
+    """The actuator of one evaluation: kernel model code, ω_n (rad/s), ζ, delay (s)."""
+
+    model: int
+    omega: float
+    zeta: float
+    delay: float
+
+
+@dataclass(slots=True)
+class ModeResult:
+    frequency_hz: float
+    peak_hz: float
+    gain_margin_db: float
+    phase_margin_deg: float | None
+    meets_criteria: bool
+
+
+@dataclass(slots=True)
+class StabilityPoint:
+    """The margins at one frozen time (dB, degrees, Hz, s)."""
+
+    time_s: float
+    stable: bool
+    max_eigenvalue_real: float  # 1/s
+    worst_eigenvalue: complex
+    gain_margin_low_db: float | None
+    gain_margin_high_db: float | None
+    phase_margin_deg: float | None
+    crossover_hz: float | None
+    delay_margin_s: float | None
+    bending: list[ModeResult] = field(default_factory=list)
+    failures: list[str] = field(default_factory=list)
+
+    @property
+    def criteria_met(self) -> bool:
+        return not self.failures
+
+
+class FrozenLoop:
+    """The loop at one time without its actuator: G·F on a grid, and exactly at any ω."""
+
+    def __init__(self, time: float, row: FloatArray, modes: list[ll.BendingMode],
+                 filters: list[ll.StateSpace], fastest: float) -> None:
+        self.time = time
+        self.modes = modes
+        self.plant = ll.plant_controller(row, modes)
+        self.filters = filters
+        self.path = ll.series(self.plant, *filters)
+        eigen = np.linalg.eigvals(self.path.a) if self.path.order else np.zeros(0)
+        self.fastest = max([fastest, *[abs(v) for v in eigen]])
+        self.omega = mg.frequency_grid([*[abs(v) for v in eigen], fastest])
+        self.response = self.path.response(self.omega)
+        self.at_zero = self.path.dc_gain()
+        self._modal = _modal_form(self.path)
+
+    def path_at(self, omega: FloatArray) -> ComplexArray:
+        if self._modal is None:
+            return self.path.response(omega)
+        poles, residues, d = self._modal
+        s = 1j * np.asarray(omega, dtype=np.float64)
+        return np.asarray((residues[None, :] / (s[:, None] - poles[None, :])).sum(axis=1) + d,
+                          dtype=np.complex128)
+
+    def loop(self, actuator: ActuatorCase, omega: FloatArray | None = None) -> ComplexArray:
+        """L(jω) = -A(jω)·e^(-jωτ)·F(jω)·G(jω) on the grid (or at ``omega``)."""
+        if omega is None:
+            omega, path = self.omega, self.response
+        else:
+            path = self.path_at(omega)
+        act = ll.actuator_response(actuator.model, actuator.omega, actuator.zeta,
+                                   actuator.delay, omega)
+        return np.asarray(-act * path, dtype=np.complex128)
+
+    def eigenvalues(self, actuator: ActuatorCase, loop_gain: float = 1.0
+                    ) -> npt.NDArray[np.complex128]:
+        fastest = max(self.fastest, actuator.omega)
+        pieces = [self.path, ll.pade(actuator.delay, ll.pade_order(actuator.delay, fastest)),
+                  ll.actuator_piece(actuator.model, actuator.omega, actuator.zeta)]
+        return np.asarray(np.linalg.eigvals(ll.closed_loop_ring(pieces, loop_gain)),
+                          dtype=np.complex128)
+
+    def margins(self, actuator: ActuatorCase) -> mg.LoopMargins:
+        response = self.loop(actuator)
+        at_zero = None if self.at_zero is None else complex(-self.at_zero)  # A(0) = 1
+        return mg.loop_margins(self.omega, response, lambda w: self.loop(actuator, w),
+                               [m.omega for m in self.modes], at_zero)
+
+
+def _modal_form(path: ll.StateSpace) -> tuple[ComplexArray, ComplexArray, float] | None:
+    """Poles and residues of G·F when its state matrix is safely diagonalisable."""
+    if path.order == 0:
+        return None
+    poles, vectors = np.linalg.eig(path.a)
+    if np.linalg.cond(vectors) > 1e7:
+        return None
+    left = np.linalg.solve(vectors, path.b.astype(np.complex128))[:, 0]
+    right = (path.c.astype(np.complex128) @ vectors)[0]
+    return poles, right * left, path.d
+
+
+def filter_pieces(filters: list[FilterSpec] | None) -> list[ll.StateSpace]:
+    pieces = []
+    for item in filters or ():
+        if item.lowpass is not None:
+            pieces.append(ll.lowpass(TWO_PI * item.lowpass.frequency.value,
+                                     item.lowpass.damping))
+        elif item.notch is not None:
+            pieces.append(ll.notch(TWO_PI * item.notch.frequency.value,
+                                   TWO_PI * item.notch.width.value, item.notch.depth.value))
+        elif item.transfer_function is not None:
+            pieces.append(ll.transfer_function(item.transfer_function.num,
+                                               item.transfer_function.den))
+    return pieces
+
+
+def bending_modes(spec: AnalysisSpec) -> list[ll.BendingMode]:
+    return [ll.BendingMode(TWO_PI * m.frequency.value, m.damping, m.nozzle_gain.value,
+                           m.attitude_slope.value, m.rate_slope.value)
+            for m in spec.bending or ()]
+
+
+def frozen_times(spec: AnalysisSpec) -> list[float]:
+    if spec.stability is not None and spec.stability.times is not None:
+        return [t.value for t in spec.stability.times]
+    return [row.t.value for row in spec.vehicle.table]
+
+
+def frozen_loops(spec: AnalysisSpec, model: FlightModel) -> list[FrozenLoop]:
+    """The loop at every frozen time, from the coefficient rows the kernel flies."""
+    times = np.array(frozen_times(spec), dtype=np.float64)
+    gains = None
+    if model.gains_designed:
+        gains = ([g[0] for g in model.gains_designed],
+                 np.array([g[1:] for g in model.gains_designed]))
+    rows = coefficient_rows(spec, times, model.wind, gains)
+    modes = bending_modes(spec)
+    filters = filter_pieces(spec.controller.filters)
+    fastest = max([model.omega, *[m.omega for m in modes], 1.0])
+    return [FrozenLoop(float(t), row, modes, filters, fastest)
+            for t, row in zip(times, rows, strict=True)]
+
+
+def file_actuator(model: FlightModel, spec: AnalysisSpec) -> ActuatorCase:
+    delay = spec.actuator.delay.value if spec.actuator.delay is not None else 0.0
+    return ActuatorCase(model.actuator, model.omega, model.zeta, delay)
+
+
+def search_actuator(base: ActuatorCase, bandwidth_hz: float) -> ActuatorCase:
+    """The file's actuator at another bandwidth (an ideal one becomes second order, ζ 0.7)."""
+    if base.model == pl.ACTUATOR_IDEAL:
+        return ActuatorCase(pl.ACTUATOR_SECOND_ORDER, TWO_PI * bandwidth_hz, SEARCH_ZETA,
+                            base.delay)
+    return ActuatorCase(base.model, TWO_PI * bandwidth_hz, base.zeta, base.delay)
+
+
+def evaluate_point(loop: FrozenLoop, actuator: ActuatorCase, criteria: StabilityCriteria
+                   ) -> StabilityPoint:
+    """Margins, stability and the criteria's verdict at one frozen time."""
+    eigenvalues = loop.eigenvalues(actuator)
+    worst = complex(eigenvalues[int(np.argmax(eigenvalues.real))])
+    stable = worst.real <= STABLE_TOLERANCE
+    m = loop.margins(actuator)
+    point = StabilityPoint(
+        loop.time, stable, worst.real, worst, m.gain_margin_low_db, m.gain_margin_high_db,
+        m.phase_margin_deg, None if m.crossover is None else m.crossover / TWO_PI,
+        m.delay_margin_s)
+    gm, pm = criteria.gain_margin.value, criteria.phase_margin.value
+    bgm = criteria.bending_gain_margin.value
+    bpm = criteria.bending_phase_margin.value if criteria.bending_phase_margin else None
+    fail = point.failures
+    if not stable:
+        fail.append(f"unstable (eigenvalue {worst.real:.3g}{worst.imag:+.3g}j 1/s)")
+    if point.gain_margin_low_db is not None and point.gain_margin_low_db < gm:
+        fail.append(f"gain margin below crossover {point.gain_margin_low_db:.3g} dB < {gm:g} dB")
+    if point.gain_margin_high_db is not None and point.gain_margin_high_db < gm:
+        fail.append(f"gain margin above crossover {point.gain_margin_high_db:.3g} dB < "
+                    f"{gm:g} dB")
+    if point.phase_margin_deg is None:
+        fail.append("no rigid-body gain crossover")
+    elif point.phase_margin_deg < pm:
+        fail.append(f"phase margin {point.phase_margin_deg:.3g}° < {pm:g}°")
+    for mode in m.bending:
+        ok = mode.gain_margin_db >= bgm or (
+            bpm is not None and mode.phase_margin_deg is not None
+            and mode.phase_margin_deg >= bpm)
+        point.bending.append(ModeResult(mode.omega / TWO_PI, mode.peak_omega / TWO_PI,
+                                        mode.gain_margin_db, mode.phase_margin_deg, ok))
+        if not ok:
+            fail.append(f"bending mode {mode.omega / TWO_PI:.3g} Hz gain margin "
+                        f"{mode.gain_margin_db:.3g} dB < {bgm:g} dB")
+    return point
+
+
+def all_points(loops: list[FrozenLoop], actuator: ActuatorCase,
+               criteria: StabilityCriteria) -> list[StabilityPoint]:
+    return [evaluate_point(loop, actuator, criteria) for loop in loops]
+
+
+def unstable_error(spec: AnalysisSpec, loaded: LoadedYaml, point: StabilityPoint,
+                   index: int) -> SourceError:
+    path: tuple[str | int, ...] = ("stability",)
+    if spec.stability is not None and spec.stability.times is not None:
+        path = ("stability", "times", index)
+    w = point.worst_eigenvalue
+    extras = [name for name, given in (("bending modes", spec.bending),
+                                       ("filters", spec.controller.filters)) if given]
+    with_what = f" with the {' and '.join(extras)}" if extras else ""
+    return SourceError(
+        loaded.file,
+        f"{'.'.join(str(p) for p in path)}: the closed loop{with_what} is unstable at "
+        f"t = {point.time_s:g} s (eigenvalue {w.real:.4g}{w.imag:+.4g}j 1/s, "
+        f"{abs(w.imag) / TWO_PI:.3g} Hz); an unstable loop has no margins: change the "
+        "filters (attenuate or phase the mode), the gains or the actuator",
+        loaded.position(path))

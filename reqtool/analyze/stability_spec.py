@@ -1,0 +1,192 @@
+"""The analysis file's frequency-domain sections: ``bending``, ``controller.filters`` and
+``stability`` (pydantic models of what users write, and their located checks).
+
+```yaml
+bending:                        # flexible modes, sensed by the attitude and rate sensors
+  - {frequency: 3.0 Hz, damping: 0.005, nozzle_gain: 100 m/s^2/rad,
+     attitude_slope: 0.08 rad/m, rate_slope: 0.08 rad/m}
+controller:
+  filters:                      # in the command path, in order
+    - {lowpass: {frequency: 6 Hz, damping: 0.7}}
+    - {notch: {frequency: 3 Hz, width: 1 Hz, depth: 20 dB}}
+    - {transfer_function: {num: [1, 2], den: [1, 20]}}   # in s, rad/s
+stability:
+  times: [25 s, 40 s]           # frozen times; default: every row of the vehicle table
+  criteria: {gain_margin: 6 dB, phase_margin: 30 deg, bending_gain_margin: 6 dB}
+  bandwidth_search: {min: 0.5 Hz, max: 50 Hz}
+```
+"""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic_core import PydanticCustomError
+
+from reqtool.load.diagnostics import SourceError
+from reqtool.load.model import QuantityField
+from reqtool.load.quantities import (
+    ACCELERATION_PER_ANGLE,
+    ANGLE,
+    ANGLE_PER_LENGTH,
+    DURATION,
+    FREQUENCY,
+    GAIN,
+    Quantity,
+)
+from reqtool.load.yaml_reader import LoadedYaml
+
+# Frequencies accept any sign here so that a zero or negative one gets the located message
+# of ``check_stability_inputs`` (with the fix), not a generic one.
+AnyFrequency = Annotated[Quantity, QuantityField((FREQUENCY,), None)]
+Time = Annotated[Quantity, QuantityField((DURATION,), "nonnegative")]
+SignedModalGain = Annotated[Quantity, QuantityField((ACCELERATION_PER_ANGLE,), None)]
+Slope = Annotated[Quantity, QuantityField((ANGLE_PER_LENGTH,), None)]
+Decibels = Annotated[Quantity, QuantityField((GAIN,), "nonnegative")]
+MarginAngle = Annotated[Quantity, QuantityField((ANGLE,), "nonnegative")]
+PositiveDecibels = Annotated[Quantity, QuantityField((GAIN,))]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, str_strip_whitespace=True)
+
+
+class BendingModeSpec(_Strict):
+    """η'' + 2ζωη' + ω²η = g·β; the sensors see θ + σ_att·η and q + σ_rate·η'."""
+
+    frequency: AnyFrequency = Field(description="Natural frequency of the mode, > 0")
+    damping: float = Field(ge=0, lt=1, allow_inf_nan=False, description="Modal damping ratio")
+    nozzle_gain: SignedModalGain = Field(
+        description="g = T_c·φ(gimbal)/M: modal acceleration per rad of nozzle angle")
+    attitude_slope: Slope = Field(description="Mode slope at the attitude reference")
+    rate_slope: Slope = Field(description="Mode slope at the rate gyro")
+
+
+class LowpassSpec(_Strict):
+    frequency: AnyFrequency
+    damping: float = Field(gt=0, allow_inf_nan=False)
+
+
+class NotchSpec(_Strict):
+    frequency: AnyFrequency = Field(description="Centre frequency")
+    width: AnyFrequency = Field(description="Half-power width of the notch's poles, "
+                                            "< frequency")
+    depth: PositiveDecibels = Field(description="Attenuation at the centre frequency")
+
+
+class TransferFunctionSpec(_Strict):
+    """A rational function in s (rad/s), coefficients highest power first."""
+
+    num: list[float] = Field(min_length=1)
+    den: list[float] = Field(min_length=1)
+
+
+class FilterSpec(_Strict):
+    lowpass: LowpassSpec | None = None
+    notch: NotchSpec | None = None
+    transfer_function: TransferFunctionSpec | None = None
+
+    @model_validator(mode="after")
+    def _one_kind(self) -> FilterSpec:
+        given = [n for n in ("lowpass", "notch", "transfer_function") if getattr(self, n)]
+        if len(given) != 1:
+            raise PydanticCustomError(
+                "invalid_value", "a filter is one of 'lowpass', 'notch' or "
+                "'transfer_function' (one per list item)")
+        return self
+
+
+class StabilityCriteria(_Strict):
+    """The usual frozen-time ascent criteria (loop broken at the actuator command)."""
+
+    gain_margin: Decibels = Field(Quantity(6.0, "dB", 6.0, GAIN),
+                                  description="Rigid-body gain margin, below and above")
+    phase_margin: MarginAngle = Field(Quantity(30.0, "deg", 30.0, ANGLE),
+                                      description="Rigid-body phase margin")
+    bending_gain_margin: Decibels = Field(Quantity(6.0, "dB", 6.0, GAIN),
+                                          description="Gain stabilisation of every mode")
+    bending_phase_margin: MarginAngle | None = Field(
+        None, description="If given, a mode that is not gain-stabilised passes when it is "
+                          "phase-stabilised by at least this much")
+
+
+class BandwidthSearch(_Strict):
+    min: AnyFrequency
+    max: AnyFrequency
+
+
+class StabilitySpec(_Strict):
+    times: list[Time] | None = Field(
+        None, description="Frozen times; omitted: every row of the vehicle table")
+    criteria: StabilityCriteria = StabilityCriteria()
+    bandwidth_search: BandwidthSearch | None = Field(
+        None, description="Range of the derived actuator bandwidth; omitted: 0.1-100 Hz")
+
+
+def _error(loaded: LoadedYaml, path: tuple[str | int, ...], message: str) -> SourceError:
+    where = ".".join(str(p) for p in path)
+    return SourceError(loaded.file, f"{where}: {message}", loaded.position(path))
+
+
+def check_stability_inputs(bending: list[BendingModeSpec] | None,
+                           filters: list[FilterSpec] | None, stability: StabilitySpec | None,
+                           loaded: LoadedYaml) -> None:
+    """Located errors for what pydantic cannot see: signs, properness, notch geometry."""
+    for index, mode in enumerate(bending or ()):
+        if not mode.frequency.value > 0:
+            raise _error(loaded, ("bending", index, "frequency"),
+                         f"a mode's frequency must be greater than zero (got "
+                         f"{mode.frequency}); give the natural frequency, e.g. '3 Hz'")
+    for index, item in enumerate(filters or ()):
+        path: tuple[str | int, ...] = ("controller", "filters", index)
+        if item.lowpass is not None and not item.lowpass.frequency.value > 0:
+            raise _error(loaded, (*path, "lowpass", "frequency"),
+                         "the low-pass frequency must be greater than zero")
+        if item.notch is not None:
+            notch = item.notch
+            if not notch.frequency.value > 0:
+                raise _error(loaded, (*path, "notch", "frequency"),
+                             "the notch frequency must be greater than zero")
+            if not 0 < notch.width.value < notch.frequency.value:
+                raise _error(loaded, (*path, "notch", "width"),
+                             f"the notch is {notch.width} wide at {notch.frequency}: the "
+                             "width must be positive and smaller than the notch frequency")
+        if item.transfer_function is not None:
+            _check_transfer_function(item.transfer_function, (*path, "transfer_function"),
+                                     loaded)
+    if stability is None:
+        return
+    if stability.times is not None:
+        for index in range(1, len(stability.times)):
+            if not stability.times[index].value > stability.times[index - 1].value:
+                raise _error(loaded, ("stability", "times", index),
+                             "frozen times must be strictly increasing")
+    search = stability.bandwidth_search
+    if search is not None:
+        if not search.min.value > 0:
+            raise _error(loaded, ("stability", "bandwidth_search", "min"),
+                         "the search's minimum bandwidth must be greater than zero")
+        if not search.max.value > search.min.value * 1.05:
+            raise _error(loaded, ("stability", "bandwidth_search", "max"),
+                         "'max' must be above 'min' (by at least 5 %)")
+
+
+def _check_transfer_function(tf: TransferFunctionSpec, path: tuple[str | int, ...],
+                             loaded: LoadedYaml) -> None:
+    den = list(tf.den)
+    num = list(tf.num)
+    while den and den[0] == 0.0:
+        den.pop(0)
+    while num and num[0] == 0.0:
+        num.pop(0)
+    if not den:
+        raise _error(loaded, (*path, "den"), "the denominator is zero")
+    if len(num) > len(den):
+        raise _error(loaded, (*path, "num"),
+                     f"the transfer function is not proper (numerator degree {len(num) - 1} "
+                     f"above denominator degree {len(den) - 1}); a filter cannot "
+                     "differentiate: add poles or drop leading numerator terms")
+    if len(den) > 9:
+        raise _error(loaded, (*path, "den"), "at most 8th order per filter; split it into "
+                     "several filters")
