@@ -230,7 +230,7 @@ def evaluate_samples(plan: CampaignPlan, start: int, stop: int,
         x0=model.x0, wind_factors=inputs.wind_factors, beta_maxes=inputs.beta_maxes,
         rate_limits=inputs.rate_limits, actuator=model.actuator, omegas=inputs.omegas,
         zetas=inputs.zetas, delays=inputs.delays, error_limit=model.error_limit,
-        search=model.search)
+        search=model.search, flex=model.flex)
     results = ck.evaluate(samples)
     return results, inputs
 

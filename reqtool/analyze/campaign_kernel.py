@@ -28,7 +28,7 @@ A pair that blows up (a step too coarse for a dispersed sample) makes the sample
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import numpy.typing as npt
@@ -74,6 +74,7 @@ class Samples:
     delays: IntArray
     error_limit: float
     search: tuple[float, float, float, float]  # min, max, scan step, resolution
+    flex: FloatArray = field(default_factory=pl.no_flex)  # bending modes, command filters
 
 
 @njit(cache=True, inline="always")
@@ -92,7 +93,7 @@ def _pairs(grid: FloatArray, winds: FloatArray, profiles: IntArray, columns: Int
            scales: FloatArray, offsets: FloatArray, dt: float, n_steps: int, x0: FloatArray,
            wind_factors: FloatArray, beta_maxes: FloatArray, actuator: int,
            omegas: FloatArray, zetas: FloatArray, delays: IntArray, pair_ok: FloatArray,
-           superposed: FloatArray) -> None:
+           superposed: FloatArray, flex: FloatArray) -> None:
     for i in prange(wind_factors.size):
         scale, offset = _scaling(columns, scales[i], offsets[i])
         trace = np.empty((n_steps + 1, 2, li.N_TRACE))
@@ -100,7 +101,7 @@ def _pairs(grid: FloatArray, winds: FloatArray, profiles: IntArray, columns: Int
         factors = np.array([0.0, 1.0])
         free = np.array([_INF, _INF])
         li.fly(grid, winds[profiles[i]], scale, offset, dt, n_steps, x0, factors, free, free,
-               _INF, actuator, omegas[i], zetas[i], delays[i], trace, summary)
+               _INF, actuator, omegas[i], zetas[i], delays[i], trace, summary, flex)
         ok = (summary[0, li.S_STATUS] == pl.STATUS_OK
               and summary[1, li.S_STATUS] == pl.STATUS_OK)
         pair_ok[i] = 1.0 if ok else 0.0
@@ -113,7 +114,8 @@ def _flights(grid: FloatArray, winds: FloatArray, profiles: IntArray, columns: I
              scales: FloatArray, offsets: FloatArray, dt: float, n_steps: int,
              x0: FloatArray, which: IntArray, factors: FloatArray, beta_maxes: FloatArray,
              rate_limits: FloatArray, error_limit: float, actuator: int, omegas: FloatArray,
-             zetas: FloatArray, delays: IntArray, summaries: FloatArray) -> None:
+             zetas: FloatArray, delays: IntArray, summaries: FloatArray, flex: FloatArray,
+             ) -> None:
     """Flight k of sample ``which[k]`` at ``factors[k]``, ``beta_maxes[k]``, ``rate_limits[k]``."""
     for k in prange(which.size):
         i = which[k]
@@ -121,7 +123,7 @@ def _flights(grid: FloatArray, winds: FloatArray, profiles: IntArray, columns: I
         trace = np.empty((0, 1, 0))
         li.fly(grid, winds[profiles[i]], scale, offset, dt, n_steps, x0, factors[k:k + 1],
                beta_maxes[k:k + 1], rate_limits[k:k + 1], error_limit, actuator, omegas[i],
-               zetas[i], delays[i], trace, summaries[k:k + 1])
+               zetas[i], delays[i], trace, summaries[k:k + 1], flex)
 
 
 def fly_samples(s: Samples, which: IntArray, factors: FloatArray, beta_maxes: FloatArray,
@@ -134,7 +136,7 @@ def fly_samples(s: Samples, which: IntArray, factors: FloatArray, beta_maxes: Fl
                  np.ascontiguousarray(factors, dtype=np.float64),
                  np.ascontiguousarray(beta_maxes, dtype=np.float64),
                  np.ascontiguousarray(rate_limits, dtype=np.float64), s.error_limit,
-                 s.actuator, s.omegas, s.zetas, s.delays, summaries)
+                 s.actuator, s.omegas, s.zetas, s.delays, summaries, s.flex)
     return summaries
 
 
@@ -146,7 +148,7 @@ def superposed_pairs(s: Samples) -> tuple[BoolArray, FloatArray]:
     if n:
         _pairs(s.grid, s.winds, s.profiles, s.columns, s.scales, s.offsets, s.dt, s.n_steps,
                s.x0, s.wind_factors, s.beta_maxes, s.actuator, s.omegas, s.zetas, s.delays,
-               pair_ok, superposed)
+               pair_ok, superposed, s.flex)
     return pair_ok == 1.0, superposed
 
 

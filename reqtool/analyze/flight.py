@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 import numpy.typing as npt
 
+from reqtool.analyze.flex import flex_array, has_flex
 from reqtool.analyze.spec import AnalysisSpec
 from reqtool.analyze.wind import WindProfile, build_wind
 from reqtool.load.diagnostics import Position, SourceError
@@ -74,6 +75,7 @@ class FlightModel:
     wind_bytes: bytes | None = None
     search: tuple[float, float, float, float] = (0.0, 10.0, 0.5, 0.01)  # min, max, scan, res.
     gains_designed: list[tuple[float, float, float, float]] = field(default_factory=list)
+    flex: FloatArray = field(default_factory=pl.no_flex)  # bending modes, command filters
 
     def run(self, wind_factor: float, *, beta_max_deg: float | None = None,
             saturate: bool = True, rate_limited: bool = False, record: bool = False) -> Run:
@@ -101,11 +103,13 @@ class FlightModel:
         n = wind_factors.size
         summary = np.empty((n, li.N_SUMMARY))
         trace = np.empty((self.n_steps + 1 if record else 0, n, record))
-        li.fly(self.grid, np.ascontiguousarray(self.grid[:, pl.WIND]), _ONES, _ZEROS, self.dt, self.n_steps, self.x0,
+        li.fly(self.grid, np.ascontiguousarray(self.grid[:, pl.WIND]), _ONES, _ZEROS, self.dt,
+               self.n_steps, self.x0,
                np.ascontiguousarray(wind_factors, dtype=np.float64),
                np.ascontiguousarray(beta_maxes, dtype=np.float64),
                np.ascontiguousarray(rate_limits, dtype=np.float64), self.error_limit,
-               self.actuator, self.omega, self.zeta, self.delay_steps, trace, summary)
+               self.actuator, self.omega, self.zeta, self.delay_steps, trace, summary,
+               self.flex)
         return summary, trace
 
 
@@ -113,9 +117,10 @@ _ONES = np.ones(pl.N_COLUMNS)
 _ZEROS = np.zeros(pl.N_COLUMNS)
 
 
-def _initial_state(actuator: int, theta_ref: float) -> FloatArray:
-    """At rest on the pitch program, α = 0, actuator at zero (``pitch_loop.state_layout``)."""
-    x0 = np.zeros(pl.state_layout(actuator).n_states)
+def _initial_state(actuator: int, theta_ref: float, flex: FloatArray) -> FloatArray:
+    """At rest on the pitch program, α = 0, actuator, modes and filters at zero
+    (``pitch_loop.state_layout``)."""
+    x0 = np.zeros(pl.state_layout(actuator, flex).n_states)
     x0[pl.THETA] = theta_ref
     return x0
 
@@ -204,9 +209,10 @@ def build_flight(spec: AnalysisSpec, loaded: LoadedYaml, base_dir: Path) -> Flig
     grid = np.ascontiguousarray(coefficient_rows(spec, half, wind, gains))
     act = spec.actuator
     search = spec.criteria.wind_factor_search
+    flex = flex_array(spec)
     model = FlightModel(
         times=times, grid=grid, dt=dt, n_steps=n_steps,
-        x0=_initial_state(_ACTUATORS[act.model], float(grid[0, pl.THETA_REF])),
+        x0=_initial_state(_ACTUATORS[act.model], float(grid[0, pl.THETA_REF]), flex),
         actuator=_ACTUATORS[act.model],
         omega=2 * math.pi * act.bandwidth.value if act.bandwidth is not None else 0.0,
         zeta=act.damping if act.damping is not None else 0.0,
@@ -215,7 +221,7 @@ def build_flight(spec: AnalysisSpec, loaded: LoadedYaml, base_dir: Path) -> Flig
         error_limit=spec.criteria.attitude_error_limit.value * DEG,
         beta_max=act.beta_max.value * DEG,
         altitude=_altitude(spec, times), wind=wind, wind_bytes=wind_bytes,
-        search=(search.min, search.max, search.scan_step, search.resolution))
+        search=(search.min, search.max, search.scan_step, search.resolution), flex=flex)
     if gains is not None:
         model.gains_designed = [(t, float(g[0]), float(g[1]), float(g[2]))
                                 for t, g in zip(gains[0], gains[1], strict=True)]
@@ -248,6 +254,28 @@ def check_stability(spec: AnalysisSpec, loaded: LoadedYaml, model: FlightModel,
                 f"K_i = {row[pl.K_I]:.3g} 1/s, K_d = {row[pl.K_D]:.3g} s, "
                 f"μ_α/μ_β = {row[pl.MU_ALPHA] / row[pl.MU_BETA]:.3g}); raise K_p above "
                 "μ_α/μ_β and add rate gain K_d, or change the LQR weights", position)
+        if has_flex(model.flex):
+            _check_flexible(spec, loaded, model, float(time), row)
+
+
+def _check_flexible(spec: AnalysisSpec, loaded: LoadedYaml, model: FlightModel, time: float,
+                    row: FloatArray) -> None:
+    """The rigid loop is stable at ``time``; with the bending modes and filters it must be too."""
+    eigenvalues = np.linalg.eigvals(pl.closed_loop_matrix(row, model.actuator, model.omega,
+                                                          model.zeta, model.flex))
+    worst = eigenvalues[np.argmax(eigenvalues.real)]
+    if worst.real > 1e-9:
+        path: tuple[str, ...] = ("controller", "filters") if spec.controller.filters else (
+            "bending",)
+        if not spec.bending:
+            path = ("controller", "filters")
+        raise SourceError(
+            loaded.file,
+            f"{'.'.join(path)}: with the bending modes and command filters the closed loop "
+            f"is unstable at t = {time:g} s (eigenvalue {worst.real:.4g}{worst.imag:+.4g}j "
+            f"1/s, {abs(worst.imag) / (2 * math.pi):.3g} Hz; the rigid loop is stable); "
+            "attenuate (gain-stabilise) or phase the mode with controller.filters",
+            loaded.position(path))
 
 
 def _gain_field(spec: AnalysisSpec, loaded: LoadedYaml, time: float,

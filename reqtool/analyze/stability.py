@@ -19,9 +19,10 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
+from reqtool.analyze.flex import mode_rows
 from reqtool.analyze.flight import FlightModel, coefficient_rows
 from reqtool.analyze.spec import AnalysisSpec
-from reqtool.analyze.stability_spec import FilterSpec, StabilityCriteria
+from reqtool.analyze.stability_spec import StabilityCriteria
 from reqtool.load.diagnostics import SourceError
 from reqtool.load.yaml_reader import LoadedYaml
 from reqtool.physics import linear_loop as ll
@@ -79,16 +80,20 @@ class StabilityPoint:
 
 
 class FrozenLoop:
-    """The loop at one time without its actuator: G·F on a grid, and exactly at any ω."""
+    """The loop at one time without its actuator, from the one model of the kernel
+    (``pitch_loop.linear_loop`` with the ideal actuator and the file's ``flex``: rigid body,
+    bending modes, control law, command filters): G·F on a grid, and exactly at any ω."""
 
-    def __init__(self, time: float, row: FloatArray, modes: list[ll.BendingMode],
-                 filters: list[ll.StateSpace], fastest: float) -> None:
+    def __init__(self, time: float, row: FloatArray, flex: FloatArray,
+                 mode_omegas: list[float], fastest: float) -> None:
         self.time = time
-        self.modes = modes
-        self.plant = ll.plant_controller(row, modes)
-        self.filters = filters
-        self.path = ll.series(self.plant, *filters)
-        eigen = np.linalg.eigvals(self.path.a) if self.path.order else np.zeros(0)
+        self.row = row
+        self.flex = flex
+        self.mode_omegas = mode_omegas
+        lin = pl.linear_loop(row, pl.ACTUATOR_IDEAL, 0.0, 0.0, flex)
+        # u = y closes the physical loop: the path β -> command is c (sI - a)^-1 b
+        self.path = ll.StateSpace(lin.a, lin.b, lin.c, 0.0)
+        eigen = np.linalg.eigvals(self.path.a)
         self.fastest = max([fastest, *[abs(v) for v in eigen]])
         self.omega = mg.frequency_grid([*[abs(v) for v in eigen], fastest])
         self.response = self.path.response(self.omega)
@@ -115,9 +120,13 @@ class FrozenLoop:
 
     def eigenvalues(self, actuator: ActuatorCase, loop_gain: float = 1.0
                     ) -> npt.NDArray[np.complex128]:
+        """Closed-loop eigenvalues, the actuator and its states from the same one model
+        (``pitch_loop.linear_loop``), the delay as a Padé approximant."""
+        lin = pl.linear_loop(self.row, actuator.model, actuator.omega, actuator.zeta,
+                             self.flex)
         fastest = max(self.fastest, actuator.omega)
-        pieces = [self.path, ll.pade(actuator.delay, ll.pade_order(actuator.delay, fastest)),
-                  ll.actuator_piece(actuator.model, actuator.omega, actuator.zeta)]
+        pieces = [ll.StateSpace(lin.a, lin.b, lin.c, 0.0),
+                  ll.pade(actuator.delay, ll.pade_order(actuator.delay, fastest))]
         return np.asarray(np.linalg.eigvals(ll.closed_loop_ring(pieces, loop_gain)),
                           dtype=np.complex128)
 
@@ -125,7 +134,7 @@ class FrozenLoop:
         response = self.loop(actuator)
         at_zero = None if self.at_zero is None else complex(-self.at_zero)  # A(0) = 1
         return mg.loop_margins(self.omega, response, lambda w: self.loop(actuator, w),
-                               [m.omega for m in self.modes], at_zero)
+                               self.mode_omegas, at_zero)
 
 
 def _modal_form(path: ll.StateSpace) -> tuple[ComplexArray, ComplexArray, float] | None:
@@ -138,27 +147,6 @@ def _modal_form(path: ll.StateSpace) -> tuple[ComplexArray, ComplexArray, float]
     left = np.linalg.solve(vectors, path.b.astype(np.complex128))[:, 0]
     right = (path.c.astype(np.complex128) @ vectors)[0]
     return poles, right * left, path.d
-
-
-def filter_pieces(filters: list[FilterSpec] | None) -> list[ll.StateSpace]:
-    pieces = []
-    for item in filters or ():
-        if item.lowpass is not None:
-            pieces.append(ll.lowpass(TWO_PI * item.lowpass.frequency.value,
-                                     item.lowpass.damping))
-        elif item.notch is not None:
-            pieces.append(ll.notch(TWO_PI * item.notch.frequency.value,
-                                   TWO_PI * item.notch.width.value, item.notch.depth.value))
-        elif item.transfer_function is not None:
-            pieces.append(ll.transfer_function(item.transfer_function.num,
-                                               item.transfer_function.den))
-    return pieces
-
-
-def bending_modes(spec: AnalysisSpec) -> list[ll.BendingMode]:
-    return [ll.BendingMode(TWO_PI * m.frequency.value, m.damping, m.nozzle_gain.value,
-                           m.attitude_slope.value, m.rate_slope.value)
-            for m in spec.bending or ()]
 
 
 def frozen_times(spec: AnalysisSpec) -> list[float]:
@@ -175,10 +163,9 @@ def frozen_loops(spec: AnalysisSpec, model: FlightModel) -> list[FrozenLoop]:
         gains = ([g[0] for g in model.gains_designed],
                  np.array([g[1:] for g in model.gains_designed]))
     rows = coefficient_rows(spec, times, model.wind, gains)
-    modes = bending_modes(spec)
-    filters = filter_pieces(spec.controller.filters)
-    fastest = max([model.omega, *[m.omega for m in modes], 1.0])
-    return [FrozenLoop(float(t), row, modes, filters, fastest)
+    omegas = [float(w) for w in mode_rows(spec)[:, pl.MODE_OMEGA]]
+    fastest = max([model.omega, *omegas, 1.0])
+    return [FrozenLoop(float(t), np.ascontiguousarray(row), model.flex, omegas, fastest)
             for t, row in zip(times, rows, strict=True)]
 
 

@@ -1,16 +1,16 @@
-"""The pitch loop frozen at one flight time as linear state-space pieces (frequency domain).
+"""Linear state-space pieces of the frozen pitch loop for the frequency domain.
 
-Units-free: SI and radians, plain float arrays. The loop of Fig. 2 with the flexible body is
-a ring of single-input single-output pieces, each a ``StateSpace``:
-
-    β ──> plant + controller G(s) ──> command filters F(s) ──> e^(-sτ) ──> actuator A(s) ──> β
-
-``G`` is the rigid body of Eqs. 14-15 (states w, θ, q) with the bending modes of the domain
-model (η_i'' + 2ζ_i ω_i η_i' + ω_i² η_i = g_i β, sensed θ_s = θ + Σ σ_att,i η_i and
-q_s = q + Σ σ_rate,i η_i'), the attitude-error integral z' = θ_s and the control law of Fig. 2,
-u_c = K_p θ_s + K_i z + K_d q_s (the same coefficient row and signs as the time-domain kernel
-``pitch_loop``). Around the ring the physical loop is positive (β = A·e^(-sτ)·F·G·β), so the
-loop broken at the nozzle command, with the closed loop 1/(1 + L), is L(s) = -A·e^(-sτ)·F·G.
+Units-free: SI and radians, plain float arrays. The loop itself (rigid body of Eqs. 14-15,
+bending modes, control law of Fig. 2, command filters, actuator) is defined once, in
+``pitch_loop`` (``linear_loop`` extracts its matrices from the kernel's own rates); this
+module adds what the frequency domain needs around it: single-input single-output
+``StateSpace`` pieces and their frequency responses, the filters' transfer functions
+(low-pass, notch, general rational function) that become the kernel's filter states, the
+actuator's response A(jω)·e^(-jωτ) in closed form with the delay exact (cross-checked in the
+tests against ``pitch_loop.linear_loop`` with the actuator included), a Padé approximant of
+the delay for closed-loop eigenvalues, and the ring closure. Around the ring the physical
+loop is positive (β = A·e^(-sτ)·F·G·β), so the loop broken at the nozzle command, with the
+closed loop 1/(1 + L), is L(s) = -A(s)·e^(-sτ)·F(s)·G(s).
 """
 
 from __future__ import annotations
@@ -70,17 +70,6 @@ class StateSpace:
 GAIN_ONE = StateSpace(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), 1.0)
 
 
-@dataclass(frozen=True, slots=True)
-class BendingMode:
-    """One bending mode: ω (rad/s), ζ, g (m/s² per rad of β), slopes σ (rad/m)."""
-
-    omega: float
-    zeta: float
-    nozzle_gain: float
-    attitude_slope: float
-    rate_slope: float
-
-
 def series(*pieces: StateSpace) -> StateSpace:
     """The pieces in a chain, the output of each driving the next."""
     result = GAIN_ONE
@@ -137,15 +126,6 @@ def notch(omega: float, width: float, depth_db: float) -> StateSpace:
                              [1.0, 2.0 * zeta_pole * omega, w2])
 
 
-def actuator_piece(model: int, omega: float, zeta: float) -> StateSpace:
-    """The actuator of the kernel (``pitch_loop.ACTUATOR_*``) as a state-space piece."""
-    if model == pl.ACTUATOR_IDEAL:
-        return GAIN_ONE
-    if model == pl.ACTUATOR_FIRST_ORDER:
-        return transfer_function([omega], [1.0, omega])
-    return lowpass(omega, zeta)
-
-
 def actuator_response(model: int, omega_n: float, zeta: float, delay: float,
                       omega: FloatArray) -> ComplexArray:
     """A(jω)·e^(-jωτ) in closed form: the delay is exact, not a Padé approximant."""
@@ -176,43 +156,6 @@ def pade_order(delay: float, fastest: float) -> int:
     if delay <= 0.0:
         return 0
     return int(min(10, max(3, math.ceil(1.5 * fastest * delay) + 2)))
-
-
-def plant_controller(row: FloatArray, modes: Sequence[BendingMode] = ()) -> StateSpace:
-    """G(s): nozzle angle β (rad) to the control-law output u_c (rad), frozen at ``row``.
-
-    States (w, θ, q, z, η_1, η_1', ...): Eqs. 14-15 linearised about the row (no wind, the
-    gravity term as -g cos θ_0 Δθ), the bending modes, the integral of the sensed attitude
-    error, and u_c = K_p θ_s + K_i z + K_d q_s (Fig. 2, the kernel's control law).
-    """
-    n = 4 + 2 * len(modes)
-    a = np.zeros((n, n))
-    b = np.zeros((n, 1))
-    c = np.zeros((1, n))
-    u = row[pl.U]
-    w_, theta, q, z = 0, 1, 2, 3
-    a[w_, w_] = -row[pl.Z_ALPHA] / u
-    a[w_, theta] = -row[pl.GRAVITY] * math.cos(row[pl.THETA_0])
-    a[w_, q] = u
-    b[w_, 0] = row[pl.Z_BETA]
-    a[theta, q] = 1.0
-    a[q, w_] = row[pl.MU_ALPHA] / u
-    a[q, q] = -row[pl.MU_Q]
-    b[q, 0] = -row[pl.MU_BETA]
-    a[z, theta] = 1.0
-    c[0, theta] = row[pl.K_P]
-    c[0, q] = row[pl.K_D]
-    c[0, z] = row[pl.K_I]
-    for index, mode in enumerate(modes):
-        eta, rate = 4 + 2 * index, 5 + 2 * index
-        a[eta, rate] = 1.0
-        a[rate, eta] = -mode.omega * mode.omega
-        a[rate, rate] = -2.0 * mode.zeta * mode.omega
-        b[rate, 0] = mode.nozzle_gain
-        a[z, eta] = mode.attitude_slope  # z' = θ_s
-        c[0, eta] = row[pl.K_P] * mode.attitude_slope
-        c[0, rate] = row[pl.K_D] * mode.rate_slope
-    return StateSpace(a, b, c, 0.0)
 
 
 def closed_loop_ring(pieces: Sequence[StateSpace], loop_gain: float = 1.0) -> FloatArray:

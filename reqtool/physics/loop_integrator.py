@@ -39,6 +39,7 @@ from reqtool.physics.pitch_loop import (
     ACT_1,
     ACT_2,
     ACTUATOR_IDEAL,
+    ACTUATOR_SECOND_ORDER,
     N_OUTPUTS,
     OUT_ALPHA,
     OUT_BETA,
@@ -93,32 +94,36 @@ def _row(grid: FloatArray, wind: FloatArray, r: int, scale: FloatArray, offset: 
 @njit(cache=True, inline="always")
 def _stage(x: FloatArray, row: FloatArray, wind_factor: float, given: bool, command: float,
            beta_max: float, rate_limit: float, actuator: int, omega: float, zeta: float,
-           dx: FloatArray) -> float:
+           flex: FloatArray, dx: FloatArray) -> float:
     """One rates evaluation; the command is the controller's (or ``command`` if given)."""
-    u = command if given else controller_command(x, row)
-    return loop_rates(x, row, wind_factor, u, beta_max, rate_limit, actuator, omega, zeta, dx)
+    u = command if given else controller_command(x, row, flex)
+    return loop_rates(x, row, wind_factor, u, beta_max, rate_limit, actuator, omega, zeta,
+                      flex, dx)
 
 
 @njit(cache=True)
 def _rk4(x: FloatArray, r0: FloatArray, r1: FloatArray, r2: FloatArray, wind_factor: float,
          given: bool, u1: float, u2: float, u3: float, u4: float, beta_max: float,
-         rate_limit: float, actuator: int, omega: float, zeta: float, dt: float,
-         k1: FloatArray, k2: FloatArray, k3: FloatArray, k4: FloatArray, xs: FloatArray,
+         rate_limit: float, actuator: int, omega: float, zeta: float, flex: FloatArray,
+         dt: float, k1: FloatArray, k2: FloatArray, k3: FloatArray, k4: FloatArray, xs: FloatArray,
          x_new: FloatArray) -> float:
     """x_new = one RK4 step from x; k1 is computed here. Returns β at the step start."""
     n = x.size
     half = 0.5 * dt
     beta = _stage(x, r0, wind_factor, given, u1, beta_max, rate_limit, actuator, omega, zeta,
-                  k1)
+                  flex, k1)
     for j in range(n):
         xs[j] = x[j] + half * k1[j]
-    _stage(xs, r1, wind_factor, given, u2, beta_max, rate_limit, actuator, omega, zeta, k2)
+    _stage(xs, r1, wind_factor, given, u2, beta_max, rate_limit, actuator, omega, zeta, flex,
+           k2)
     for j in range(n):
         xs[j] = x[j] + half * k2[j]
-    _stage(xs, r1, wind_factor, given, u3, beta_max, rate_limit, actuator, omega, zeta, k3)
+    _stage(xs, r1, wind_factor, given, u3, beta_max, rate_limit, actuator, omega, zeta, flex,
+           k3)
     for j in range(n):
         xs[j] = x[j] + dt * k3[j]
-    _stage(xs, r2, wind_factor, given, u4, beta_max, rate_limit, actuator, omega, zeta, k4)
+    _stage(xs, r2, wind_factor, given, u4, beta_max, rate_limit, actuator, omega, zeta, flex,
+           k4)
     sixth = dt / 6.0
     for j in range(n):
         x_new[j] = x[j] + sixth * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
@@ -129,7 +134,8 @@ def _rk4(x: FloatArray, r0: FloatArray, r1: FloatArray, r2: FloatArray, wind_fac
 def fly(grid: FloatArray, wind: FloatArray, scale: FloatArray, offset: FloatArray, dt: float,
         n_steps: int, x0: FloatArray, wind_factors: FloatArray, beta_maxes: FloatArray,
         rate_limits: FloatArray, error_limit: float, actuator: int, omega: float,
-        zeta: float, delay_steps: int, trace: FloatArray, summary: FloatArray) -> int:
+        zeta: float, delay_steps: int, trace: FloatArray, summary: FloatArray,
+        flex: FloatArray) -> int:
     """Integrate len(wind_factors) flights of the closed loop over ``n_steps`` steps of ``dt``.
 
     ``grid`` is the (2·n_steps + 1, 15) coefficient grid on the half-step times (row 2k is
@@ -147,7 +153,8 @@ def fly(grid: FloatArray, wind: FloatArray, scale: FloatArray, offset: FloatArra
     (n, N_SUMMARY) the per-flight status, last step index, max |β|, max |θ - θ_ref|, max
     |dβ/dt| (backward differences), max |command at the actuator| and max actuator rate
     (the lagged actuator's rate at step boundaries; the differences for the ideal one).
-    Returns the last step index any flight reached.
+    ``flex`` (``pitch_loop.flex_parameters``) adds the bending modes and command filters,
+    whose states are part of ``x0``. Returns the last step index any flight reached.
     """
     n = wind_factors.size
     ns = x0.size
@@ -199,7 +206,7 @@ def fly(grid: FloatArray, wind: FloatArray, scale: FloatArray, offset: FloatArra
             bm = beta_maxes[i]
             rl = rate_limits[i]
             wf = wind_factors[i]
-            cmd_now = controller_command(xi, r0)
+            cmd_now = controller_command(xi, r0, flex)
             u1 = cmd_now
             u2 = 0.0
             u3 = 0.0
@@ -208,11 +215,11 @@ def fly(grid: FloatArray, wind: FloatArray, scale: FloatArray, offset: FloatArra
                 history[i, step, 0] = cmd_now
                 if step > 0:  # the command at the previous mid step, from the Hermite cubic
                     loop_rates(xi, r0, wf, _delayed(history, i, step, 0, delay_steps),
-                               bm, rl, actuator, omega, zeta, k1)
+                               bm, rl, actuator, omega, zeta, flex, k1)
                     for j in range(ns):
                         xs[j] = (0.5 * (x_prev[i, j] + xi[j])
                                  + 0.125 * dt * (f_prev[i, j] - k1[j]))
-                    history[i, step - 1, 1] = controller_command(xs, r1_prev)
+                    history[i, step - 1, 1] = controller_command(xs, r1_prev, flex)
                 u1 = _delayed(history, i, step, 0, delay_steps)
                 u2 = _delayed(history, i, step, 1, delay_steps)
                 u3 = u2
@@ -221,17 +228,20 @@ def fly(grid: FloatArray, wind: FloatArray, scale: FloatArray, offset: FloatArra
             ideal_limited = actuator == ACTUATOR_IDEAL and math.isfinite(rl)
             if finishing:
                 if ideal_limited and not tracking[i]:
-                    beta = loop_rates(xi, r0, wf, ramp[i], bm, rl, actuator, omega, zeta, k1)
+                    beta = loop_rates(xi, r0, wf, ramp[i], bm, rl, actuator, omega, zeta, flex,
+                                      k1)
                 else:
-                    beta = _stage(xi, r0, wf, delayed, u1, bm, rl, actuator, omega, zeta, k1)
+                    beta = _stage(xi, r0, wf, delayed, u1, bm, rl, actuator, omega, zeta, flex,
+                                  k1)
             else:
                 beta = math.nan
                 target = 0.0
                 if not (ideal_limited and not tracking[i]):
                     beta = _rk4(xi, r0, r1, r2, wf, delayed, u1, u2, u3, u4, bm, rl, actuator,
-                                omega, zeta, dt, k1, k2, k3, k4, xs, x_new)
+                                omega, zeta, flex, dt, k1, k2, k3, k4, xs, x_new)
                     if ideal_limited:  # would β move faster than the limit over this step?
-                        target = clip(u4 if delayed else controller_command(x_new, r2), bm)
+                        target = clip(u4 if delayed else controller_command(x_new, r2, flex),
+                                      bm)
                         if abs(target - beta) > rl * dt:
                             tracking[i] = False
                             ramp[i] = beta
@@ -242,10 +252,10 @@ def fly(grid: FloatArray, wind: FloatArray, scale: FloatArray, offset: FloatArra
                     s = 1.0 if target > start else (-1.0 if target < start else 0.0)
                     middle = start + s * rl * 0.5 * dt
                     beta = _rk4(xi, r0, r1, r2, wf, True, start, middle, middle,
-                                start + s * rl * dt, bm, rl, actuator, omega, zeta, dt, k1, k2,
-                                k3, k4, xs, x_new)
+                                start + s * rl * dt, bm, rl, actuator, omega, zeta, flex, dt,
+                                k1, k2, k3, k4, xs, x_new)
                     ramp[i] = start + s * rl * dt
-                    after = clip(u4 if delayed else controller_command(x_new, r2), bm)
+                    after = clip(u4 if delayed else controller_command(x_new, r2, flex), bm)
                     if s * (ramp[i] - after) >= 0.0:  # the ramp has met the command
                         tracking[i] = True
             error = xi[THETA] - r0[THETA_REF]
@@ -284,9 +294,9 @@ def fly(grid: FloatArray, wind: FloatArray, scale: FloatArray, offset: FloatArra
                 if not abs(xi[j]) < BLOW_UP_BOUND:  # also catches NaN
                     finite = False
             size = abs(cmd_now)
-            if ns > ACT_1:
+            if actuator != ACTUATOR_IDEAL:  # the actuator's states (bending/filters follow)
                 size += abs(xi[ACT_1])
-            if ns > ACT_2:
+            if actuator == ACTUATOR_SECOND_ORDER:
                 size += dt * abs(xi[ACT_2])
             if size > RUNAWAY_FLOOR and size > RUNAWAY_RATIO * size_1[i]:
                 growth[i] += 1

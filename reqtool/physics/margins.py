@@ -20,6 +20,7 @@ at the actuator command):
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -67,7 +68,7 @@ def mode_bands(omegas: Sequence[float]) -> list[tuple[float, float]]:
     """The band of each mode: ω/BAND_RATIO .. ω·BAND_RATIO, split between neighbours."""
     order = sorted(range(len(omegas)), key=lambda i: omegas[i])
     bands = [(w / BAND_RATIO, w * BAND_RATIO) for w in omegas]
-    for left, right in zip(order, order[1:], strict=False):
+    for left, right in itertools.pairwise(order):
         middle = math.sqrt(omegas[left] * omegas[right])
         bands[left] = (bands[left][0], min(bands[left][1], middle))
         bands[right] = (max(bands[right][0], middle), bands[right][1])

@@ -92,10 +92,43 @@ class StateLayout:
         return self.names.index(name)
 
 
-def state_layout(actuator: int) -> StateLayout:
-    """The state layout of the loop with this actuator model."""
-    names = ("w", "theta", "q", "z") + ("beta", "beta_rate")[:actuator_states(actuator)]
+def state_layout(actuator: int, flex: FloatArray | None = None) -> StateLayout:
+    """The state layout of the loop with this actuator model and these flexible-body and
+    command-filter parameters (``flex_parameters``): after the actuator's states, η_i and
+    η_i' of every bending mode, then the command filters' states."""
+    names: tuple[str, ...] = ("w", "theta", "q", "z",
+                              *("beta", "beta_rate")[:actuator_states(actuator)])
+    if flex is not None:
+        modes, filters = int(flex[FLEX_MODES]), int(flex[FLEX_FILTER_STATES])
+        for i in range(modes):
+            names += (f"eta_{i + 1}", f"eta_rate_{i + 1}")
+        names += tuple(f"filter_{j + 1}" for j in range(filters))
     return StateLayout(actuator, names)
+
+
+# The flexible body and the command filters ride in one flat parameter array ``flex``:
+# [number of modes m, number of filter states f, then per mode (ω rad/s, ζ, g m/s²/rad,
+# σ_att rad/m, σ_rate rad/m), then the filters' state space in the command path
+# (A f×f row-major, B f, C f, D)]; ``no_flex()`` is the rigid body without filter.
+FLEX_MODES, FLEX_FILTER_STATES, FLEX_HEADER, MODE_FIELDS = 0, 1, 2, 5
+MODE_OMEGA, MODE_ZETA, MODE_GAIN, MODE_ATTITUDE_SLOPE, MODE_RATE_SLOPE = range(5)
+
+
+def no_flex() -> FloatArray:
+    """The ``flex`` array of a rigid body with no command filter (filter D = 1)."""
+    return flex_parameters(np.zeros((0, MODE_FIELDS)), np.zeros((0, 0)), np.zeros(0),
+                           np.zeros(0), 1.0)
+
+
+def flex_parameters(modes: FloatArray, a: FloatArray, b: FloatArray, c: FloatArray,
+                    d: float) -> FloatArray:
+    """Pack bending modes ((m, 5) rows ω, ζ, g, σ_att, σ_rate) and the command filters'
+    state space (x_f' = a x_f + b u_c, command = c x_f + d u_c) into ``flex``."""
+    f = a.shape[0]
+    return np.concatenate([
+        np.array([float(modes.shape[0]), float(f)]), np.asarray(modes, float).reshape(-1),
+        np.asarray(a, float).reshape(-1), np.asarray(b, float).reshape(-1),
+        np.asarray(c, float).reshape(-1), np.array([float(d)])]).astype(np.float64)
 
 
 def add_gravity_columns(rows: FloatArray) -> FloatArray:
@@ -129,10 +162,34 @@ def clip(value: float, limit: float) -> float:
 
 
 @njit(cache=True, inline="always")
-def controller_command(x: FloatArray, row: FloatArray) -> float:
-    """The controller's nozzle command of Fig. 2, β_cmd = K_p·(θ - θ_ref) + K_i·z + K_d·q."""
-    value: float = (row[K_P] * (x[THETA] - row[THETA_REF]) + row[K_I] * x[Z_INT]
-                    + row[K_D] * x[Q])
+def sensed_control_law(x: FloatArray, row: FloatArray, flex: FloatArray) -> float:
+    """The control law of Fig. 2 on the sensed signals, u_c = K_p·(θ_s - θ_ref) + K_i·z
+    + K_d·q_s, with θ_s = θ + Σ σ_att,i·η_i and q_s = q + Σ σ_rate,i·η_i' (bending)."""
+    theta = x[THETA]
+    q = x[Q]
+    modes = int(flex[FLEX_MODES])
+    base = x.size - 2 * modes - int(flex[FLEX_FILTER_STATES])
+    for i in range(modes):
+        p = FLEX_HEADER + MODE_FIELDS * i
+        theta += flex[p + MODE_ATTITUDE_SLOPE] * x[base + 2 * i]
+        q += flex[p + MODE_RATE_SLOPE] * x[base + 2 * i + 1]
+    value: float = row[K_P] * (theta - row[THETA_REF]) + row[K_I] * x[Z_INT] + row[K_D] * q
+    return value
+
+
+@njit(cache=True, inline="always")
+def controller_command(x: FloatArray, row: FloatArray, flex: FloatArray) -> float:
+    """The nozzle command at the actuator's input (before any delay): the control law
+    (``sensed_control_law``; without bending the paper's β_cmd = K_p·(θ - θ_ref) + K_i·z +
+    K_d·q) through the command filters, command = C_f x_f + D_f u_c."""
+    u = sensed_control_law(x, row, flex)
+    modes = int(flex[FLEX_MODES])
+    f = int(flex[FLEX_FILTER_STATES])
+    start = x.size - f
+    p = FLEX_HEADER + MODE_FIELDS * modes + f * f + f
+    value: float = flex[p + f] * u
+    for j in range(f):
+        value += flex[p + j] * x[start + j]
     return value
 
 
@@ -148,8 +205,9 @@ def nozzle_angle(x: FloatArray, command: float, beta_max: float, actuator: int) 
 @njit(cache=True, inline="always")
 def loop_rates(x: FloatArray, row: FloatArray, wind_factor: float, command: float,
                beta_max: float, rate_limit: float, actuator: int, omega: float, zeta: float,
-               dx: FloatArray) -> float:
-    """Write dx/dt of every state into ``dx`` (Eqs. 14-15, the actuator); return β (rad).
+               flex: FloatArray, dx: FloatArray) -> float:
+    """Write dx/dt of every state into ``dx`` (Eqs. 14-15, the actuator, the bending modes
+    and command filters of ``flex``); return β (rad).
 
     ``command`` is the nozzle command at the actuator's input (the controller's output,
     after the transport delay if any); ``row`` one coefficient row (``COLUMN_NAMES``), whose
@@ -168,21 +226,43 @@ def loop_rates(x: FloatArray, row: FloatArray, wind_factor: float, command: floa
              - row[G_COS] * (x[THETA] - row[THETA_0]) + row[U] * x[Q])
     dx[THETA] = x[Q]
     dx[Q] = -row[MU_Q] * x[Q] + row[MU_ALPHA] * alpha - row[MU_BETA] * beta
-    dx[Z_INT] = x[THETA] - row[THETA_REF]
+    modes = int(flex[FLEX_MODES])
+    f = int(flex[FLEX_FILTER_STATES])
+    base = x.size - 2 * modes - f
+    theta_s = x[THETA]
+    for i in range(modes):  # η'' + 2ζωη' + ω²η = g·β, the domain model of the flexible body
+        p = FLEX_HEADER + MODE_FIELDS * i
+        w = flex[p + MODE_OMEGA]
+        eta, eta_rate = x[base + 2 * i], x[base + 2 * i + 1]
+        dx[base + 2 * i] = eta_rate
+        dx[base + 2 * i + 1] = (flex[p + MODE_GAIN] * beta - w * w * eta
+                                - 2.0 * flex[p + MODE_ZETA] * w * eta_rate)
+        theta_s += flex[p + MODE_ATTITUDE_SLOPE] * eta
+    dx[Z_INT] = theta_s - row[THETA_REF]
+    if f > 0:  # x_f' = A_f x_f + B_f u_c
+        u = sensed_control_law(x, row, flex)
+        start = x.size - f
+        p = FLEX_HEADER + MODE_FIELDS * modes
+        for j in range(f):
+            value = flex[p + f * f + j] * u
+            for k in range(f):
+                value += flex[p + f * j + k] * x[start + k]
+            dx[start + j] = value
     return beta
 
 
 @njit(cache=True)
 def _rates_at(x: FloatArray, row: FloatArray, wind_factor: float, command: float,
-              actuator: int, omega: float, zeta: float) -> FloatArray:
+              actuator: int, omega: float, zeta: float, flex: FloatArray) -> FloatArray:
     dx = np.zeros(x.size)
-    loop_rates(x, row, wind_factor, command, math.inf, math.inf, actuator, omega, zeta, dx)
+    loop_rates(x, row, wind_factor, command, math.inf, math.inf, actuator, omega, zeta, flex,
+               dx)
     return dx
 
 
 @njit(cache=True)
-def _command_at(x: FloatArray, row: FloatArray) -> float:
-    return controller_command(x, row)
+def _command_at(x: FloatArray, row: FloatArray, flex: FloatArray) -> float:
+    return controller_command(x, row, flex)
 
 
 @dataclass(frozen=True, slots=True)
@@ -206,34 +286,38 @@ class LinearLoop:
         return np.asarray(self.a + self.b @ self.c, dtype=np.float64)
 
 
-def linear_loop(row: FloatArray, actuator: int, omega: float, zeta: float) -> LinearLoop:
+def linear_loop(row: FloatArray, actuator: int, omega: float, zeta: float,
+                flex: FloatArray | None = None) -> LinearLoop:
     """A, B, C, E of the loop at ``row`` from ``loop_rates`` and ``controller_command``
     evaluated on unit vectors (the affine part, gravity and θ_ref, subtracted): exact for
-    the linear equations, so every linear analysis uses the integrator's own model."""
-    layout = state_layout(actuator)
+    the linear equations, so every linear analysis uses the integrator's own model.
+    ``flex`` adds the bending modes and command filters (``flex_parameters``)."""
+    flex = no_flex() if flex is None else np.ascontiguousarray(flex, dtype=np.float64)
+    layout = state_layout(actuator, flex)
     n = layout.n_states
     row = np.ascontiguousarray(row, dtype=np.float64)
     still = row.copy()
     still[WIND] = 0.0
     zero = np.zeros(n)
-    base = _rates_at(zero, still, 0.0, 0.0, actuator, omega, zeta)
+    base = _rates_at(zero, still, 0.0, 0.0, actuator, omega, zeta, flex)
     a = np.empty((n, n))
     c = np.empty((1, n))
-    command_base = _command_at(zero, still)
+    command_base = _command_at(zero, still, flex)
     for j in range(n):
         unit = np.zeros(n)
         unit[j] = 1.0
-        a[:, j] = _rates_at(unit, still, 0.0, 0.0, actuator, omega, zeta) - base
-        c[0, j] = _command_at(unit, still) - command_base
-    b = (_rates_at(zero, still, 0.0, 1.0, actuator, omega, zeta) - base).reshape(n, 1)
+        a[:, j] = _rates_at(unit, still, 0.0, 0.0, actuator, omega, zeta, flex) - base
+        c[0, j] = _command_at(unit, still, flex) - command_base
+    b = (_rates_at(zero, still, 0.0, 1.0, actuator, omega, zeta, flex) - base).reshape(n, 1)
     windy = still.copy()
     windy[WIND] = 1.0
-    e = (_rates_at(zero, windy, 1.0, 0.0, actuator, omega, zeta) - base).reshape(n, 1)
+    e = (_rates_at(zero, windy, 1.0, 0.0, actuator, omega, zeta, flex) - base).reshape(n, 1)
     return LinearLoop(layout, a, b, c, e)
 
 
-def closed_loop_matrix(row: FloatArray, actuator: int, omega: float, zeta: float) -> FloatArray:
+def closed_loop_matrix(row: FloatArray, actuator: int, omega: float, zeta: float,
+                       flex: FloatArray | None = None) -> FloatArray:
     """State matrix of the loop frozen at one coefficient row (no saturation, delay or limit),
     states as ``state_layout(actuator)``; its eigenvalues decide whether the closed loop is
     stable at that flight time. In 1/s."""
-    return linear_loop(row, actuator, omega, zeta).closed()
+    return linear_loop(row, actuator, omega, zeta, flex).closed()
