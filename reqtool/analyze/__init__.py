@@ -27,6 +27,7 @@ from reqtool.analyze.six_steps import (
     run_six_steps,
 )
 from reqtool.analyze.spec import AnalysisSpec, load_spec
+from reqtool.analyze.stability_search import StabilityResult, run_stability
 from reqtool.analyze.wind import WindProfile
 from reqtool.load.diagnostics import SourceError
 from reqtool.load.yaml_reader import LoadedYaml
@@ -36,6 +37,7 @@ __all__ = [
     "FlightModel",
     "LoadedAnalysis",
     "Run",
+    "StabilityResult",
     "StepResults",
     "WindProfile",
     "find_critical_wind_factor",
@@ -43,6 +45,7 @@ __all__ = [
     "first_crossing",
     "load_analysis",
     "run_analysis",
+    "run_stability_only",
 ]
 
 
@@ -64,9 +67,18 @@ class AnalysisResult:
     steps: StepResults
     model: FlightModel
     runs: dict[str, Run] = field(default_factory=dict)
+    stability: StabilityResult | None = None  # step 7, when the file has ``stability:``
 
     def steps_dict(self) -> dict[str, Any]:
         return asdict(self.steps)
+
+    def result_values(self) -> dict[str, Any]:
+        """The six steps' values and step 7's ``stability.*`` numbers, as verification
+        links name them."""
+        values = self.steps_dict()
+        if self.stability is not None:
+            values.update(self.stability.values())
+        return values
 
 
 def load_analysis(path: Path | str, display: str | None = None) -> LoadedAnalysis:
@@ -88,5 +100,15 @@ def run_analysis(path: Path | str, display: str | None = None) -> AnalysisResult
     """Run the six steps of Section 4 on one analysis file."""
     analysis = load_analysis(path, display)
     six: SixSteps = run_six_steps(analysis.spec, analysis.source, analysis.model)
+    stability = None
+    if analysis.spec.stability is not None:
+        stability = run_stability(analysis.spec, analysis.source, analysis.model)
     return AnalysisResult(analysis.source.file, analysis.spec.analysis, analysis.fingerprint,
-                          six.steps, analysis.model, six.runs)
+                          six.steps, analysis.model, six.runs, stability)
+
+
+def run_stability_only(path: Path | str, display: str | None = None
+                       ) -> tuple[LoadedAnalysis, StabilityResult]:
+    """Step 7 alone (``reqtool analyze --stability-only``): no time-domain flight."""
+    analysis = load_analysis(path, display)
+    return analysis, run_stability(analysis.spec, analysis.source, analysis.model)

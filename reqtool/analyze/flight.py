@@ -209,7 +209,7 @@ def build_flight(spec: AnalysisSpec, loaded: LoadedYaml, base_dir: Path) -> Flig
     grid = np.ascontiguousarray(coefficient_rows(spec, half, wind, gains))
     act = spec.actuator
     search = spec.criteria.wind_factor_search
-    flex = flex_array(spec)
+    flex = flex_array(spec) if sim.flexible_body else pl.no_flex()
     model = FlightModel(
         times=times, grid=grid, dt=dt, n_steps=n_steps,
         x0=_initial_state(_ACTUATORS[act.model], float(grid[0, pl.THETA_REF]), flex),

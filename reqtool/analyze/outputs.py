@@ -44,8 +44,22 @@ def result_json(result: AnalysisResult, files: list[str]) -> dict[str, Any]:
                "max_slew_rate_deg_s": run.max_rate_deg_s}
         for name, run in result.runs.items()
     }
-    return {"file": result.file, "analysis": result.title, "fingerprint": result.fingerprint,
+    data = {"file": result.file, "analysis": result.title, "fingerprint": result.fingerprint,
             "steps": steps, "runs": runs, "outputs": files}
+    if result.stability is not None:
+        from reqtool.analyze.stability_search import stability_json
+
+        data["stability"] = _checked(stability_json(result.stability))
+    return data
+
+
+def _checked(value: Any) -> Any:
+    """``value`` with every float finite (never NaN in the output)."""
+    if isinstance(value, dict):
+        return {k: _checked(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_checked(v) for v in value]
+    return _finite(value)
 
 
 _STATUS = {pl.STATUS_OK: "ok", pl.STATUS_LOST_CONTROL: "lost_control",
@@ -87,6 +101,10 @@ def steps_table(result: AnalysisResult) -> str:
     width = max(len(r[1]) for r in rows)
     lines = [f"{result.title}  ({result.file})", ""]
     lines += [f"  {step:<3} {what:<{width}}  {value}" for step, what, value in rows]
+    if result.stability is not None:
+        from reqtool.analyze.stability_output import stability_table
+
+        lines.append(stability_table(result.stability, s.design_point_hz))
     lines += ["", f"  inputs sha256 {result.fingerprint}"]
     return "\n".join(lines)
 

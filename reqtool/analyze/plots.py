@@ -37,7 +37,17 @@ def _svg(figure: Any) -> bytes:
 
 
 def render_plots(result: AnalysisResult) -> dict[str, bytes]:
-    """SVG bytes by plot name: deflection, attitude, wind_profile, slew_rate."""
+    """SVG bytes by plot name: deflection, attitude, wind_profile, slew_rate, and with step 7
+    the Bode and Nichols plots of every frozen time (bode_t25, nichols_t25, ...)."""
+    plots = _time_domain_plots(result)
+    if result.stability is not None:
+        from reqtool.analyze.stability_plots import render_stability_plots
+
+        plots.update(render_stability_plots(result.stability))
+    return plots
+
+
+def _time_domain_plots(result: AnalysisResult) -> dict[str, bytes]:
     import matplotlib
 
     matplotlib.use("Agg")

@@ -238,6 +238,10 @@ class Simulation(_Strict):
     start: Time
     end: Time
     step: Step = Field(description="Fixed integration step")
+    flexible_body: bool = Field(
+        True, description="Fly the 'bending' modes and the command filters in the time "
+                          "domain (six steps, campaign); false: the paper's rigid loop. "
+                          "Step 7 (stability) always includes them")
 
     @model_validator(mode="after")
     def _window(self) -> Simulation:

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
-from reqtool.analyze.flex import mode_rows
+from reqtool.analyze.flex import flex_array, mode_rows
 from reqtool.analyze.flight import FlightModel, coefficient_rows
 from reqtool.analyze.spec import AnalysisSpec
 from reqtool.analyze.stability_spec import StabilityCriteria
@@ -165,7 +165,8 @@ def frozen_loops(spec: AnalysisSpec, model: FlightModel) -> list[FrozenLoop]:
     rows = coefficient_rows(spec, times, model.wind, gains)
     omegas = [float(w) for w in mode_rows(spec)[:, pl.MODE_OMEGA]]
     fastest = max([model.omega, *omegas, 1.0])
-    return [FrozenLoop(float(t), np.ascontiguousarray(row), model.flex, omegas, fastest)
+    flex = flex_array(spec)  # always: the time domain may fly the rigid loop only
+    return [FrozenLoop(float(t), np.ascontiguousarray(row), flex, omegas, fastest)
             for t, row in zip(times, rows, strict=True)]
 
 

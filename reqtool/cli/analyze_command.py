@@ -30,6 +30,9 @@ def register(subparsers: Any) -> None:
                              "'reqtool campaign')")
     parser.add_argument("--seed", type=int, default=None,
                         help="with --case: the campaign's seed (default: the file's)")
+    parser.add_argument("--stability-only", action="store_true",
+                        help="step 7 alone: frozen-time stability margins and the actuator "
+                             "bandwidth they need, without the time-domain flights")
     parser.set_defaults(run=run)
 
 
@@ -38,6 +41,10 @@ def run(args: argparse.Namespace) -> int:
     from reqtool.analyze.outputs import json_text, steps_table, write_outputs
     from reqtool.load.diagnostics import SourceError
 
+    if args.stability_only:
+        if args.case is not None or args.seed is not None:
+            raise SourceError(args.path, "--stability-only flies nothing; drop --case/--seed")
+        return _stability_only(args)
     shown: dict[str, float] = {}
     if args.case is not None:
         from reqtool.analyze.campaign import run_case
@@ -70,5 +77,44 @@ def run(args: argparse.Namespace) -> int:
         if shown:
             text += "\n  case inputs: " + ", ".join(f"{k} {v:.6g}" for k, v in shown.items())
         text += f"\n  wrote {len(files)} files under {args.out}/"
+    sys.stdout.write(text + "\n")
+    return 0
+
+
+def _stability_only(args: argparse.Namespace) -> int:
+    from reqtool.analyze import run_stability_only
+    from reqtool.analyze.outputs import _checked
+    from reqtool.analyze.stability_output import stability_table
+    from reqtool.analyze.stability_search import stability_json
+    from reqtool.atomic_write import write_atomic
+    from reqtool.load.diagnostics import SourceError
+
+    analysis, result = run_stability_only(args.path)
+    files: list[str] = []
+    if not args.no_plots:
+        from reqtool.analyze.stability_plots import render_stability_plots
+
+        out = Path(args.out)
+        try:
+            for name, data in render_stability_plots(result).items():
+                path = out / f"{Path(analysis.source.file).stem}_{name}.svg"
+                write_atomic(path, data)
+                files.append(str(path))
+        except OSError as exc:
+            raise SourceError(args.out, f"cannot write outputs: {exc.strerror or exc}") from None
+    try:
+        payload = _checked(stability_json(result))
+    except ValueError as exc:
+        raise SourceError(analysis.source.file, f"the stability analysis produced a non-finite "
+                          f"result ({exc}); check the coefficients") from None
+    if args.format == "json":
+        text = json.dumps({"file": analysis.source.file, "analysis": analysis.spec.analysis,
+                           "fingerprint": analysis.fingerprint, "stability": payload,
+                           "outputs": files}, indent=2, allow_nan=False)
+    else:
+        text = (f"{analysis.spec.analysis}  ({analysis.source.file})\n\n"
+                + stability_table(result, None)
+                + f"\n\n  inputs sha256 {analysis.fingerprint}\n  wrote {len(files)} files "
+                f"under {args.out}/")
     sys.stdout.write(text + "\n")
     return 0

@@ -1,0 +1,72 @@
+"""Step 7 as ``reqtool analyze`` prints it: margins per frozen time against the criteria,
+and the actuator bandwidth the margins need beside the slew-rate design point D_P."""
+
+from __future__ import annotations
+
+from reqtool.analyze.stability import StabilityPoint
+from reqtool.analyze.stability_search import StabilityResult
+from reqtool.load.quantities import format_number
+
+
+def _n(value: float | None, digits: int = 3, unit: str = "") -> str:
+    return "none" if value is None else f"{format_number(value, digits)}{unit}"
+
+
+def _gain(value: float | None) -> str:
+    return "∞ (no phase crossover)" if value is None else f"{format_number(value, 3)} dB"
+
+
+def point_line(p: StabilityPoint) -> str:
+    bending = ", ".join(
+        f"{format_number(m.frequency_hz, 3)} Hz {format_number(m.gain_margin_db, 3)} dB"
+        + ("" if m.phase_margin_deg is None else
+           f" (phase {format_number(m.phase_margin_deg, 3)}°)")
+        for m in p.bending)
+    verdict = "meets the criteria" if p.criteria_met else "FAILS: " + "; ".join(p.failures)
+    return (f"t = {format_number(p.time_s, 4)} s: gain margin −{_gain(p.gain_margin_low_db)} / "
+            f"+{_gain(p.gain_margin_high_db)}, phase margin {_n(p.phase_margin_deg, 3, '°')} "
+            f"at {_n(p.crossover_hz, 3, ' Hz')}, delay margin {_n(p.delay_margin_s, 3, ' s')}"
+            + (f"; bending {bending}" if bending else "") + f" — {verdict}")
+
+
+def stability_lines(result: StabilityResult, design_point_hz: float | None) -> list[str]:
+    """The step-7 rows (without the table's indentation)."""
+    c = result.criteria
+    criteria = (f"gain margin ≥ {format_number(c.gain_margin.value, 3)} dB, phase margin ≥ "
+                f"{format_number(c.phase_margin.value, 3)}°, bending gain margin ≥ "
+                f"{format_number(c.bending_gain_margin.value, 3)} dB")
+    if c.bending_phase_margin is not None:
+        criteria += (f" (or phase-stabilised by ≥ "
+                     f"{format_number(c.bending_phase_margin.value, 3)}°)")
+    lines = [f"stability margins, loop broken at the nozzle command ({criteria}):"]
+    lines += ["  " + point_line(p) for p in result.points]
+    lines.append(f"minimum margins: gain {_n(result.min_gain_margin_db, 3, ' dB')}, phase "
+                 f"{_n(result.min_phase_margin_deg, 3, '°')}, bending "
+                 f"{_n(result.min_bending_gain_margin_db, 3, ' dB')}; criteria "
+                 + ("met at every time" if result.criteria_met else "NOT met"))
+    low = result.min_actuator_bandwidth_hz
+    high = result.max_actuator_bandwidth_hz
+    actuator = f"actuator searched: {result.search_actuator}"
+    if low is None:
+        lines.append(f"B_w from margins: none — {result.reasons['min_actuator_bandwidth_hz']} "
+                     f"({actuator})")
+    else:
+        text = f"B_w from margins ≥ {format_number(low, 3)} Hz"
+        if high is not None:
+            text += f" and ≤ {format_number(high, 3)} Hz (bending)"
+        if design_point_hz is not None:
+            larger = max(low, design_point_hz)
+            text += (f", from the slew rate D_P = {format_number(design_point_hz, 3)} Hz: the "
+                     f"requirement is the larger, {format_number(larger, 3)} Hz")
+        lines.append(f"{text} ({actuator})")
+    if result.max_delay_s is None:
+        lines.append(f"max transport delay: none — {result.reasons['max_delay_s']}")
+    else:
+        lines.append(f"max transport delay keeping the criteria: "
+                     f"{format_number(result.max_delay_s, 3)} s")
+    return lines
+
+
+def stability_table(result: StabilityResult, design_point_hz: float | None) -> str:
+    """Step 7 in the steps table's layout (``  7   ...``)."""
+    return "\n".join(f"  7   {line}" for line in stability_lines(result, design_point_hz))
