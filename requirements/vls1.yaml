@@ -101,5 +101,9 @@ requirements:
     phase_margin: 45 deg
     derived_from: [VLS-SYS-1]
     verified_by:
-      - method: review
-        text: Control design review of the actuator loop.
+      - method: analysis
+        artifact: analyses/vls1.yaml
+        result: stability.min_gain_margin_db
+      - method: analysis
+        artifact: analyses/vls1.yaml
+        result: stability.min_phase_margin_deg

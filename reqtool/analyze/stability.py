@@ -97,7 +97,7 @@ class FrozenLoop:
         self.fastest = max([fastest, *[abs(v) for v in eigen]])
         self.omega = mg.frequency_grid([*[abs(v) for v in eigen], fastest])
         self.response = self.path.response(self.omega)
-        self.at_zero = self.path.dc_gain()
+        self.at_zero = _limit_at_zero(self.path)
         self._modal = _modal_form(self.path)
 
     def path_at(self, omega: FloatArray) -> ComplexArray:
@@ -135,6 +135,18 @@ class FrozenLoop:
         at_zero = None if self.at_zero is None else complex(-self.at_zero)  # A(0) = 1
         return mg.loop_margins(self.omega, response, lambda w: self.loop(actuator, w),
                                self.mode_omegas, at_zero)
+
+
+def _limit_at_zero(path: ll.StateSpace) -> complex | None:
+    """G·F(0) when the limit ω -> 0 is finite (no integrator in the loop), else None.
+
+    Evaluated at two tiny frequencies rather than by inverting a: uncontrollable or
+    unobservable poles at the origin (the attitude integral with K_i = 0) make a singular
+    although the transfer function is finite there."""
+    near = path.response(np.array([1e-7, 1e-8]))
+    if not np.all(np.isfinite(near)) or abs(near[1]) > 2.0 * abs(near[0]) + 1e-300:
+        return None
+    return complex(near[1].real, 0.0) if abs(near[1].imag) <= 1e-5 * abs(near[1]) else None
 
 
 def _modal_form(path: ll.StateSpace) -> tuple[ComplexArray, ComplexArray, float] | None:

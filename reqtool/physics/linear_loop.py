@@ -54,18 +54,6 @@ class StateSpace:
         values = (self.c @ x)[:, 0, 0] + self.d
         return np.asarray(values.reshape(omega.shape), dtype=np.complex128)
 
-    def dc_gain(self) -> complex | None:
-        """G(0), or None when a pole sits at the origin (an integrator)."""
-        if self.order == 0:
-            return complex(self.d)
-        try:
-            x = np.linalg.solve(-self.a, self.b)
-        except np.linalg.LinAlgError:
-            return None
-        if not np.all(np.isfinite(x)) or np.linalg.cond(self.a) > 1e13:
-            return None
-        return complex((self.c @ x)[0, 0] + self.d)
-
 
 GAIN_ONE = StateSpace(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), 1.0)
 

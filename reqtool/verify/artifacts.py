@@ -233,7 +233,7 @@ class ArtifactStore:
 
             plots = {name: svg.decode("utf-8") for name, svg in render_plots(result).items()}
         record = AnalysisRecord(key, result.title, result.fingerprint,
-                                finite_json(result.steps_dict()), inputs, plots)
+                                finite_json(result.result_values()), inputs, plots)
         payload = {"reqtool": __version__, "file": key, "title": record.title,
                    "fingerprint": record.fingerprint, "inputs": inputs,
                    "steps": record.steps, "plots": plots}

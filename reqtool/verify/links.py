@@ -12,6 +12,7 @@ from reqtool.load.model import (
     Controllability,
     Overshoot,
     SlewRate,
+    StabilityMargin,
     SteadyStateError,
     VectorAngle,
     VerificationLink,
@@ -45,14 +46,23 @@ class LinkOutcome:
     error_code: str | None = None
 
 
-def default_criterion(requirement: AnyRequirement, method: str) -> str | None:
+def default_criterion(requirement: AnyRequirement, method: str,
+                      result: str | None = None) -> str | None:
     """The criterion used when a link states none, by requirement kind and method.
 
     An analysis gives what the design *needs*: the requirement must cover it (a slew rate
     ``min >= result``). A test gives what the actuator *has*: it must meet the requirement
-    (a measured slew rate ``min <= result``; a measured overshoot ``max >= result``).
+    (a measured slew rate ``min <= result``; a measured overshoot ``max >= result``). A
+    stability margin is a minimum the loop must *have*: ``gain_margin <= result`` for a gain
+    margin result (``stability.min_gain_margin_db``), ``phase_margin <= result`` for a phase
+    margin (``stability.min_phase_margin_deg``).
     """
     test = method == "test"
+    if isinstance(requirement, StabilityMargin) and result is not None:
+        if "phase_margin" in result:
+            return "phase_margin <= result"
+        if "gain_margin" in result:
+            return "gain_margin <= result"
     if isinstance(requirement, (SlewRate, Bandwidth)):
         return "min <= result" if test else "min >= result"
     if isinstance(requirement, VectorAngle):
@@ -132,7 +142,7 @@ def _evaluate(req: AnyRequirement, link: VerificationLink, store: ArtifactStore,
 
 def _compare(req: AnyRequirement, link: VerificationLink, outcome: LinkOutcome, name: str,
              value: float, source: str) -> None:
-    text = link.criterion or default_criterion(req, link.method)
+    text = link.criterion or default_criterion(req, link.method, name)
     if text is None:
         raise CriterionError("invalid-criterion", f"no default criterion for a {req.kind} "
                              "requirement; state one, e.g. 'min >= result'")

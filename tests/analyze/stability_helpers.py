@@ -1,0 +1,84 @@
+"""Shared pieces of the stability tests: frozen rows, the loop of a file, an independent
+python-control model of the same equations (written here from the domain model, not from
+reqtool's code)."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import control
+import numpy as np
+
+from reqtool.analyze import load_analysis
+from reqtool.analyze.stability import ActuatorCase, FrozenLoop, file_actuator, frozen_loops
+from reqtool.physics import pitch_loop as pl
+from tests.analyze.helpers import VLS1
+
+TWO_PI = 2.0 * math.pi
+
+
+def row(mu_alpha: float = 3.0, mu_beta: float = 8.2, k_p: float = 1.4307,
+        k_i: float = 0.2609, k_d: float = 0.2687, u: float = 334.0, z_alpha: float = 11.0,
+        z_beta: float = 27.0, mu_q: float = 0.02, g: float = 9.798,
+        theta_0_deg: float = 6.43) -> np.ndarray:
+    values = np.zeros(pl.N_COLUMNS)
+    values[pl.U], values[pl.Z_ALPHA], values[pl.Z_BETA] = u, z_alpha, z_beta
+    values[pl.MU_ALPHA], values[pl.MU_BETA], values[pl.MU_Q] = mu_alpha, mu_beta, mu_q
+    values[pl.GRAVITY], values[pl.THETA_0] = g, math.radians(theta_0_deg)
+    values[pl.K_P], values[pl.K_I], values[pl.K_D] = k_p, k_i, k_d
+    return pl.add_gravity_columns(values.reshape(1, -1))[0]
+
+
+def vls1_loops(path: Path = VLS1) -> tuple[Any, list[FrozenLoop], ActuatorCase]:
+    analysis = load_analysis(path)
+    return analysis, frozen_loops(analysis.spec, analysis.model), file_actuator(
+        analysis.model, analysis.spec)
+
+
+def reference_loop(r: np.ndarray, modes: list[tuple[float, float, float, float, float]],
+                   filters: list[Any], actuator: Any) -> Any:
+    """L(s) = -A·F·C·P built with python-control from the equations of the domain model:
+    rigid body (Eqs. 14-15) and modes driven by β, sensed θ_s, q_s, PI + rate law."""
+    u = r[pl.U]
+    n = 3 + 2 * len(modes)
+    a = np.zeros((n, n))
+    b = np.zeros((n, 1))
+    a[0, 0] = -r[pl.Z_ALPHA] / u
+    a[0, 1] = -r[pl.GRAVITY] * math.cos(r[pl.THETA_0])
+    a[0, 2] = u
+    a[1, 2] = 1.0
+    a[2, 0] = r[pl.MU_ALPHA] / u
+    a[2, 2] = -r[pl.MU_Q]
+    b[0, 0] = r[pl.Z_BETA]
+    b[2, 0] = -r[pl.MU_BETA]
+    c = np.zeros((2, n))  # outputs θ_s, q_s
+    c[0, 1] = 1.0
+    c[1, 2] = 1.0
+    for i, (w, zeta, gain, s_att, s_rate) in enumerate(modes):
+        k = 3 + 2 * i
+        a[k, k + 1] = 1.0
+        a[k + 1, k] = -w * w
+        a[k + 1, k + 1] = -2 * zeta * w
+        b[k + 1, 0] = gain
+        c[0, k] = s_att
+        c[1, k + 1] = s_rate
+    plant = control.ss(a, b, c, np.zeros((2, 1)))
+    law = control.tf([[[r[pl.K_P], r[pl.K_I]], [r[pl.K_D]]]], [[[1.0, 0.0], [1.0]]])
+    loop = law * plant
+    for item in filters:
+        loop = item * loop
+    return -(actuator * loop)
+
+
+def notch_tf(hz: float, width_hz: float, depth_db: float) -> Any:
+    w = TWO_PI * hz
+    zeta_p = width_hz / (2 * hz)
+    zeta_z = zeta_p * 10 ** (-depth_db / 20)
+    return control.tf([1, 2 * zeta_z * w, w * w], [1, 2 * zeta_p * w, w * w])
+
+
+def second_order_tf(hz: float, zeta: float) -> Any:
+    w = TWO_PI * hz
+    return control.tf([w * w], [1, 2 * zeta * w, w * w])
