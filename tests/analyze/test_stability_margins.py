@@ -89,7 +89,7 @@ def _control_margins(loop: object, delay: float) -> tuple[np.ndarray, np.ndarray
 def test_margins_agree_with_python_control(with_bending: bool) -> None:
     """The VLS-1 loop at 25 s with its notches, a second-order 11 Hz actuator and 20 ms of
     delay, built independently in python-control: margins to 0.1 dB and 0.5°."""
-    analysis, loops, _ = vls1_loops()
+    _, loops, _ = vls1_loops()
     loop = loops[1]
     assert loop.time == 25.0
     modes = [(TWO_PI * 3.0, 0.005, 100.0, 0.08, 0.08), (TWO_PI * 8.0, 0.005, 80.0, -0.12, -0.12)]

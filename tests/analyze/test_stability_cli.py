@@ -1,0 +1,159 @@
+"""Step 7 in `reqtool analyze`: text, --stability-only, JSON, plots, and every bad input
+as one located line with exit 2 (never a traceback, never NaN)."""
+
+from __future__ import annotations
+
+import json
+import re
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from tests.analyze.helpers import vls1_data, write_variant
+
+LOCATION = re.compile(r"^(?P<file>[^:]+):(?P<line>\d+):(?P<col>\d+): (?P<message>.+)$")
+Cli = Callable[..., tuple[int, str, str]]
+
+
+def _error(cli: Cli, path: Path, tmp_path: Path) -> tuple[str, int]:
+    status, out, err = cli("analyze", str(path), "--stability-only", "--out",
+                           str(tmp_path / "out"))
+    assert status == 2, (out, err)
+    assert "Traceback" not in err and "nan" not in out.lower()
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    match = LOCATION.match(lines[0])
+    assert match is not None, lines[0]
+    assert match["file"] == str(path)
+    return match["message"], int(match["line"])
+
+
+def _line_of(path: Path, needle: str, after: int = 0) -> int:
+    for number, line in enumerate(path.read_text(encoding="utf-8").splitlines(), start=1):
+        if number > after and needle in line:
+            return number
+    raise AssertionError(needle)
+
+
+def test_stability_only_json_has_the_pinned_names(cli: Cli, tmp_path: Path) -> None:
+    path = write_variant(tmp_path, vls1_data())
+    status, out, err = cli("analyze", str(path), "--stability-only", "--format", "json",
+                           "--out", str(tmp_path / "out"))
+    assert status == 0, err
+    data = json.loads(out)
+    assert "steps" not in data  # the time domain was skipped
+    s = data["stability"]
+    for name in ("min_gain_margin_db", "min_phase_margin_deg", "min_bending_gain_margin_db",
+                 "criteria_met", "min_actuator_bandwidth_hz", "max_actuator_bandwidth_hz",
+                 "max_delay_s", "points", "reasons"):
+        assert name in s
+    point = s["points"][1]
+    assert point["time_s"] == 25.0 and point["stable"] is True
+    for name in ("gain_margin_low_db", "gain_margin_high_db", "phase_margin_deg",
+                 "crossover_hz", "delay_margin_s", "bending"):
+        assert name in point
+    assert [m["frequency_hz"] for m in point["bending"]] == [3.0, 8.0]
+    assert set(point["bending"][0]) >= {"frequency_hz", "gain_margin_db", "phase_margin_deg"}
+    assert s["min_actuator_bandwidth_hz"] is None  # null with the reason, never NaN
+    assert "phase margin" in s["reasons"]["min_actuator_bandwidth_hz"]
+    assert s["min_phase_margin_deg"] == min(p["phase_margin_deg"] for p in s["points"])
+    names = sorted(Path(f).name for f in data["outputs"])
+    assert "variant_bode_t25.svg" in names and "variant_nichols_t55.svg" in names
+
+
+def test_step7_follows_the_six_steps(cli: Cli, tmp_path: Path) -> None:
+    data = vls1_data()
+    data["stability"]["criteria"]["phase_margin"] = "20 deg"
+    path = write_variant(tmp_path, data)
+    status, out, err = cli("analyze", str(path), "--out", str(tmp_path / "out"))
+    assert status == 0, err
+    lines = out.splitlines()
+    six = next(i for i, line in enumerate(lines) if line.startswith("  6 "))
+    seven = next(i for i, line in enumerate(lines) if line.startswith("  7 "))
+    assert six < seven
+    found = re.search(r"B_w from margins ≥ ([0-9.]+) Hz, from the slew rate D_P = ([0-9.]+) Hz: "
+                      r"the requirement is the larger, ([0-9.]+) Hz", out)
+    assert found is not None, out
+    assert float(found[3]) == max(float(found[1]), float(found[2]))
+    status, out, _ = cli("analyze", str(path), "--format", "json", "--out",
+                         str(tmp_path / "out"))
+    result = json.loads(out)
+    assert result["stability"]["min_actuator_bandwidth_hz"] == pytest.approx(float(found[1]),
+                                                                               rel=0.01)
+    assert "bode_t10" in " ".join(result["outputs"])
+
+
+def _set(data: dict[str, Any], dotted: str, value: Any) -> None:
+    keys = dotted.split(".")
+    for key in keys[:-1]:
+        data = data[int(key)] if isinstance(data, list) else data[key]
+    last = keys[-1]
+    if isinstance(data, list):
+        data[int(last)] = value
+    else:
+        data[last] = value
+
+
+BAD = {
+    "zero mode frequency": ("bending.0.frequency", "0 Hz", "bending.0.frequency: a mode's "
+                            "frequency must be greater than zero", "frequency: 0 Hz"),
+    "negative mode frequency": ("bending.1.frequency", "-8 Hz", "bending.1.frequency",
+                                "frequency: -8 Hz"),
+    "notch wider than its frequency": ("controller.filters.0.notch.width", "4 Hz",
+                                       "the width must be positive and smaller than the notch "
+                                       "frequency", "width: 4 Hz"),
+    "non-proper transfer function": ("controller.filters.1",
+                                     {"transfer_function": {"num": [1, 2, 3], "den": [1, 20]}},
+                                     "not proper", "num:"),
+    "two kinds in one filter": ("controller.filters.1",
+                                {"lowpass": {"frequency": "6 Hz", "damping": 0.7},
+                                 "notch": {"frequency": "8 Hz", "width": "1 Hz",
+                                           "depth": "20 dB"}},
+                                "one of 'lowpass', 'notch' or 'transfer_function'", None),
+    "slope without unit": ("bending.0.attitude_slope", 0.08, "has no unit", None),
+    "unknown criterion": ("stability.criteria.gain", "6 dB", "unknown field", None),
+    "bandwidth search brackets nothing": ("stability.bandwidth_search.min", "10 Hz",
+                                          "brackets nothing", "min: 10 Hz"),
+}
+
+
+@pytest.mark.parametrize("case", list(BAD))
+def test_bad_stability_input(cli: Cli, tmp_path: Path, case: str) -> None:
+    where, value, expected, line_of = BAD[case]
+    data = vls1_data()
+    if case == "bandwidth search brackets nothing":  # a loop that any actuator satisfies
+        data["stability"]["criteria"] = {"gain_margin": "1 dB", "phase_margin": "1 deg",
+                                         "bending_gain_margin": "1 dB"}
+    _set(data, where, value)
+    path = write_variant(tmp_path, data)
+    message, line = _error(cli, path, tmp_path)
+    assert expected in message, message
+    if line_of is not None:
+        assert line == _line_of(path, line_of)
+
+
+def test_unstable_flexible_loop_is_reported_with_its_eigenvalue(cli: Cli,
+                                                                tmp_path: Path) -> None:
+    data = vls1_data()
+    del data["controller"]["filters"]
+    path = write_variant(tmp_path, data)
+    message, _ = _error(cli, path, tmp_path)
+    assert "unstable at t = 10 s" in message and "eigenvalue" in message
+    assert "Hz" in message and "margin" in message  # no margins for an unstable loop
+    data["simulation"]["flexible_body"] = True  # the six steps refuse it too, located
+    path = write_variant(tmp_path, data, "flying.yaml")
+    status, _, err = cli("analyze", str(path), "--out", str(tmp_path / "out"))
+    assert status == 2 and "Traceback" not in err
+    assert "unstable at t = 10 s" in err and "bending" in err
+
+
+def test_delay_that_destabilises_is_located(cli: Cli, tmp_path: Path) -> None:
+    data = vls1_data()
+    data["actuator"]["delay"] = "0.2 s"  # beyond every delay margin (about 0.13 s)
+    path = write_variant(tmp_path, data)
+    status, out, err = cli("analyze", str(path), "--stability-only", "--out",
+                           str(tmp_path / "out"))
+    assert status == 2 and "Traceback" not in err
+    assert "stability: the closed loop" in err and "unstable at t =" in err
