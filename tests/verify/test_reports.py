@@ -27,10 +27,12 @@ def test_verify_with_report_writes_both_files(project: Path, cli: Cli,
                                               monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.chdir(project)
     status, out, _ = cli("verify", "--no-plots", "--report", "out")
-    assert status == 0
+    assert status == 1  # VLS-TVC-7 fails: the loop has less phase margin than it requires
+    line = next(x for x in out.splitlines() if x.startswith("VLS-TVC-7"))
+    assert "failed" in line and "stability_margin" in line
     assert "wrote out/report.html" in out and "wrote out/traceability.xlsx" in out
     status, out, _ = cli("report", "--no-plots", "--format", "json")
-    assert status == 0 and (project / "out" / "report.json").exists()
+    assert status == 1 and (project / "out" / "report.json").exists()  # VLS-TVC-7 again
 
 
 def test_html_is_deterministic_self_contained_and_escaped(
@@ -119,13 +121,12 @@ def test_report_in_headless_chromium(project: Path, tmp_path: Path) -> None:
         assert rows[0].find_element(By.TAG_NAME, "td").text == "VLS-SYS-1"
         Select(driver.find_element(By.ID, "verdict-filter")).select_by_value("not verified")
         visible = [r for r in rows if r.is_displayed()]
-        assert [r.find_element(By.TAG_NAME, "td").text for r in visible] == [
-            "VLS-TVC-6", "VLS-TVC-7"]
-        assert driver.find_element(By.ID, "shown-count").text == "2 shown"
+        assert [r.find_element(By.TAG_NAME, "td").text for r in visible] == ["VLS-TVC-6"]
+        assert driver.find_element(By.ID, "shown-count").text == "1 shown"
         Select(driver.find_element(By.ID, "verdict-filter")).select_by_value("")
         driver.find_element(By.CSS_SELECTOR, "th[data-col='3']").click()  # sort by verdict
         first = driver.find_element(By.CSS_SELECTOR, "#matrix-table tbody tr td:nth-child(4)")
-        assert first.text == "not verified"
+        assert first.text == "failed"  # VLS-TVC-7, its phase margin
         errors = [e for e in driver.get_log("browser") if e["level"] in ("SEVERE", "ERROR")]
         assert errors == []
     finally:

@@ -35,7 +35,14 @@ def test_bundled_vls1_project_verifies(project: Path) -> None:
     assert by_id["VLS-TVC-6"].verdict == "not verified"  # inspection, not yet accepted
     assert by_id["VLS-SYS-1"].children == ["VLS-TVC-1", "VLS-TVC-2", "VLS-TVC-4",
                                            "VLS-TVC-5", "VLS-TVC-6", "VLS-TVC-7"]
-    assert result.exit_status == 0
+    stability = by_id["VLS-TVC-7"]  # verified by analysis now, not pending a review
+    assert stability.verdict == "failed"
+    gain, phase = stability.links
+    assert gain.status == "pass" and gain.criterion == "gain_margin <= result"
+    assert gain.result == "stability.min_gain_margin_db"
+    assert phase.status == "fail" and phase.criterion == "phase_margin <= result"
+    assert "phase_margin = 45° not <= stability.min_phase_margin_deg" in phase.detail
+    assert result.exit_status == 1  # that failure
     assert set(by_id["VLS-TVC-2"].inputs) == {"analyses/vls1.yaml", "evidence/vls1_step_3deg.csv"}
 
 
@@ -54,7 +61,8 @@ def test_second_run_recomputes_nothing_and_says_so(project: Path, cli: Cli,
     monkeypatch.chdir(project)
     shutil.rmtree(project / "out")
     status, first, _ = cli("verify", "--no-plots")
-    assert status == 0 and "analyses: 1 run, 0 from cache" in first
+    assert status == 1  # VLS-TVC-7 fails on its phase margin
+    assert "analyses: 1 run, 0 from cache" in first
     assert "campaigns: 1 run, 0 from cache" in first
     status, second, _ = cli("verify", "--no-plots")
     assert "analyses: 0 run, 1 from cache (inputs unchanged: nothing recomputed)" in second
@@ -201,7 +209,7 @@ def test_accept_only_the_named_requirements(project: Path) -> None:
     verify_project([project / "requirements"], plots=False, accept=True,
                    accept_ids=["VLS-TVC-6"])
     after = verdicts(project)
-    assert after["VLS-TVC-6"] == "verified" and after["VLS-TVC-7"] == "not verified"
+    assert after["VLS-TVC-6"] == "verified" and after["VLS-TVC-7"] == "failed"
     from reqtool.load.diagnostics import SourceError
 
     with pytest.raises(SourceError, match="unknown requirement"):
