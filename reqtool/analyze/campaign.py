@@ -261,8 +261,8 @@ def evaluate_chunk(plan: CampaignPlan, index: int, start: int, stop: int) -> Chu
         "lost_control": status == pl.STATUS_LOST_CONTROL,
         "saturated": ~failed & (results[:, ck.R_FLOWN_MAX_BETA]
                                 >= inputs.beta_maxes * (1 - 1e-9)),
-        "numerical_failures": failed,
-        "no_critical_factor": ~np.isfinite(critical),
+        "blew_up": failed,
+        "no_critical_factor": ~failed & ~np.isfinite(critical),
     }
     stats = CampaignStats()
     stats.add(start, metrics, flags, inputs.shown,
@@ -350,6 +350,17 @@ def case_model(plan: CampaignPlan, index: int) -> tuple[FlightModel, float, dict
         wind=plan.profiles[profile] if plan.has_profiles else plan.model.wind)
     shown = {name: float(values[0]) for name, values in inputs.shown.items()}
     return model, float(inputs.wind_factors[0]), shown
+
+
+def input_units(path: Path | str) -> dict[str, str]:
+    """The unit of each sampled input as ``sample_inputs`` shows it ("" dimensionless)."""
+    analysis = load_analysis(path)
+    parameters, _ = dispersion_plan(analysis.spec, analysis.source)
+    units = {}
+    for p in parameters:
+        key = p.name if p.column is None else p.name + (" ×" if p.relative else " +")
+        units[key] = p.unit
+    return units
 
 
 def run_case(path: Path | str, index: int, seed: int | None = None,

@@ -19,9 +19,11 @@ from reqtool.analyze.flex import flex_array, has_flex
 from reqtool.analyze.spec import AnalysisSpec
 from reqtool.analyze.wind import WindProfile, build_wind
 from reqtool.load.diagnostics import Position, SourceError
+from reqtool.load.quantities import format_number
 from reqtool.load.yaml_reader import LoadedYaml
 from reqtool.physics import loop_integrator as li
 from reqtool.physics import pitch_loop as pl
+from reqtool.physics.step_limit import largest_stable_step
 
 FloatArray = npt.NDArray[np.float64]
 DEG = math.pi / 180.0
@@ -74,6 +76,7 @@ class FlightModel:
     wind: WindProfile
     wind_bytes: bytes | None = None
     search: tuple[float, float, float, float] = (0.0, 10.0, 0.5, 0.01)  # min, max, scan, res.
+    notes: list[str] = field(default_factory=list)  # located warnings (tables held at ends)
     gains_designed: list[tuple[float, float, float, float]] = field(default_factory=list)
     flex: FloatArray = field(default_factory=pl.no_flex)  # bending modes, command filters
 
@@ -189,11 +192,22 @@ def design_lqr_gains(spec: AnalysisSpec, wind: WindProfile) -> tuple[list[float]
     gains = np.zeros((len(schedule), 3))
     weights = np.diag([lqr.integral, lqr.attitude, lqr.rate])
     for index, row in enumerate(rows):
-        a = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [0.0, row[pl.MU_ALPHA], -row[pl.MU_Q]]])
-        b = np.array([[0.0], [0.0], [row[pl.MU_BETA]]])  # input -β
+        a, b = lqr_design_model(row)
         k, _, _ = control.lqr(a, b, weights, np.array([[lqr.nozzle]]))
         gains[index] = (k[0, 1], k[0, 0], k[0, 2])  # K_p, K_i, K_d
     return schedule, gains
+
+
+def lqr_design_model(row: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """The LQR design model at ``row``, taken from the one loop model (``pl.linear_loop``,
+    ideal actuator): the attitude rows of Eq. 15 with α ≈ Δθ (w ≈ u·θ), states (∫e, e, q),
+    input -β. So θ̈ = μ_α·e - μ_q·q - μ_β·β comes from the same equations the integrator flies.
+    """
+    lin = pl.linear_loop(row, pl.ACTUATOR_IDEAL, 0.0, 0.0)
+    pitch = lin.a[pl.Q, pl.W] * row[pl.U] + lin.a[pl.Q, pl.THETA]  # μ_α through α ≈ Δθ
+    a = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [0.0, pitch, lin.a[pl.Q, pl.Q]]])
+    b = np.array([[0.0], [0.0], [-lin.b[pl.Q, 0]]])  # input -β
+    return a, b
 
 
 def build_flight(spec: AnalysisSpec, loaded: LoadedYaml, base_dir: Path) -> FlightModel:
@@ -225,8 +239,41 @@ def build_flight(spec: AnalysisSpec, loaded: LoadedYaml, base_dir: Path) -> Flig
     if gains is not None:
         model.gains_designed = [(t, float(g[0]), float(g[1]), float(g[2]))
                                 for t, g in zip(gains[0], gains[1], strict=True)]
+    model.notes = table_notes(spec, loaded, model)
     check_stability(spec, loaded, model, wind, gains)
     return model
+
+
+def table_notes(spec: AnalysisSpec, loaded: LoadedYaml, model: FlightModel) -> list[str]:
+    """Located warnings where the flight leaves a table: the vehicle and gain tables' and
+    the wind table's end rows are held outside them (np.interp), which the output says."""
+    notes: list[str] = []
+    start, end = float(model.times[0]), float(model.times[-1])
+
+    def where(path: tuple[str | int, ...]) -> str:
+        position = loaded.position(path)
+        return f"{loaded.file}:{position.line}:{position.column}" if position else loaded.file
+
+    tables: list[tuple[str, tuple[str | int, ...], list[float]]] = [
+        ("vehicle.table", ("vehicle", "table"), [r.t.value for r in spec.vehicle.table])]
+    if spec.controller.gains is not None:
+        tables.append(("controller.gains", ("controller", "gains"),
+                       [g.t.value for g in spec.controller.gains]))
+    for name, path, times in tables:
+        if len(times) > 1 and (start < min(times) or end > max(times)):
+            notes.append(f"{where(path)}: {name} covers t = {min(times):g}-{max(times):g} s, "
+                         f"the simulation {start:g}-{end:g} s: its end rows are held outside")
+    wind = model.wind
+    if wind.points is not None and wind.points.size > 1:
+        flown = model.altitude if wind.axis == "altitude" else model.times
+        low, high = float(flown.min()), float(flown.max())
+        unit = "m" if wind.axis == "altitude" else "s"
+        first, last = float(wind.points.min()), float(wind.points.max())
+        if low < first or high > last:
+            notes.append(f"{where(('wind', 'profile'))}: the wind table covers "
+                         f"{first:g}-{last:g} {unit} of {wind.axis}, the flight "
+                         f"{low:.6g}-{high:.6g} {unit}: its end speeds are held outside")
+    return notes
 
 
 def check_stability(spec: AnalysisSpec, loaded: LoadedYaml, model: FlightModel,
@@ -241,34 +288,51 @@ def check_stability(spec: AnalysisSpec, loaded: LoadedYaml, model: FlightModel,
         points.update(g.t.value for g in spec.controller.gains)
     checked = np.array(sorted(p for p in points if start <= p <= end))
     rows = coefficient_rows(spec, checked, wind, gains)
+    fastest: tuple[float, complex, float] = (math.inf, 0j, 0.0)
     for time, row in zip(checked, rows, strict=True):
         eigenvalues = np.linalg.eigvals(pl.closed_loop_matrix(row, model.actuator, model.omega,
                                                               model.zeta))
-        worst = eigenvalues[np.argmax(eigenvalues.real)]
-        if worst.real > 1e-9:
-            where, position = _gain_field(spec, loaded, float(time))
-            raise SourceError(
-                loaded.file,
-                f"{where}: the closed loop is unstable at t = {time:g} s (eigenvalue "
-                f"{worst.real:.3g}{worst.imag:+.3g}j 1/s with K_p = {row[pl.K_P]:.3g}, "
-                f"K_i = {row[pl.K_I]:.3g} 1/s, K_d = {row[pl.K_D]:.3g} s, "
-                f"μ_α/μ_β = {row[pl.MU_ALPHA] / row[pl.MU_BETA]:.3g}); raise K_p above "
-                "μ_α/μ_β and add rate gain K_d, or change the LQR weights", position)
-        if has_flex(model.flex):
-            _check_flexible(spec, loaded, model, float(time), row)
+        _check_rigid(spec, loaded, float(time), row, eigenvalues)
+        if has_flex(model.flex):  # the modes and filters are flown: their modes count too
+            eigenvalues = _check_flexible(spec, loaded, model, float(time), row)
+        for eigenvalue in eigenvalues:
+            step = largest_stable_step(complex(eigenvalue))
+            if step < fastest[0]:
+                fastest = (step, complex(eigenvalue), float(time))
+    step, eigenvalue, time = fastest
+    if model.dt > step:
+        raise SourceError(
+            loaded.file,
+            f"simulation.step: {format_number(model.dt, 4)} s is too coarse for RK4 on the "
+            f"fastest mode of the loop, {_describe_mode(eigenvalue, model)} at t = {time:g} s; "
+            f"the largest step that works is {format_number(_round_down(step), 3)} s "
+            "(give that or less)", loaded.position(("simulation", "step")))
+
+
+def _check_rigid(spec: AnalysisSpec, loaded: LoadedYaml, time: float, row: FloatArray,
+                 eigenvalues: npt.NDArray[np.complex128]) -> None:
+    worst = eigenvalues[np.argmax(eigenvalues.real)]
+    if worst.real > 1e-9:
+        where, position = _gain_field(spec, loaded, time)
+        raise SourceError(
+            loaded.file,
+            f"{where}: the closed loop is unstable at t = {time:g} s (eigenvalue "
+            f"{worst.real:.3g}{worst.imag:+.3g}j 1/s with K_p = {row[pl.K_P]:.3g}, "
+            f"K_i = {row[pl.K_I]:.3g} 1/s, K_d = {row[pl.K_D]:.3g} s, "
+            f"μ_α/μ_β = {row[pl.MU_ALPHA] / row[pl.MU_BETA]:.3g}); raise K_p above "
+            "μ_α/μ_β and add rate gain K_d, or change the LQR weights", position)
 
 
 def _check_flexible(spec: AnalysisSpec, loaded: LoadedYaml, model: FlightModel, time: float,
-                    row: FloatArray) -> None:
-    """The rigid loop is stable at ``time``; with the bending modes and filters it must be too."""
+                    row: FloatArray) -> npt.NDArray[np.complex128]:
+    """The rigid loop is stable at ``time``; with the bending modes and filters it must be
+    too. Returns the flexible loop's eigenvalues."""
     eigenvalues = np.linalg.eigvals(pl.closed_loop_matrix(row, model.actuator, model.omega,
                                                           model.zeta, model.flex))
     worst = eigenvalues[np.argmax(eigenvalues.real)]
     if worst.real > 1e-9:
         path: tuple[str, ...] = ("controller", "filters") if spec.controller.filters else (
             "bending",)
-        if not spec.bending:
-            path = ("controller", "filters")
         raise SourceError(
             loaded.file,
             f"{'.'.join(path)}: with the bending modes and command filters the closed loop "
@@ -276,6 +340,22 @@ def _check_flexible(spec: AnalysisSpec, loaded: LoadedYaml, model: FlightModel, 
             f"1/s, {abs(worst.imag) / (2 * math.pi):.3g} Hz; the rigid loop is stable); "
             "attenuate (gain-stabilise) or phase the mode with controller.filters",
             loaded.position(path))
+    return np.asarray(eigenvalues, dtype=np.complex128)
+
+
+def _round_down(value: float) -> float:
+    """``value`` to 3 significant digits, rounded down (a step that still works)."""
+    scale = 10.0 ** (math.floor(math.log10(value)) - 2)
+    return math.floor(value / scale) * scale
+
+
+def _describe_mode(eigenvalue: complex, model: FlightModel) -> str:
+    size = abs(eigenvalue)
+    text = (f"λ = {eigenvalue.real:.4g}{eigenvalue.imag:+.4g}j 1/s (|λ| = {size:.4g} rad/s, "
+            f"damping {-eigenvalue.real / size:.3g})")
+    if model.actuator != pl.ACTUATOR_IDEAL and 0.5 * model.omega <= size <= 2 * model.omega:
+        text = f"the actuator mode {text}"
+    return text
 
 
 def _gain_field(spec: AnalysisSpec, loaded: LoadedYaml, time: float,

@@ -45,7 +45,7 @@ def result_json(result: AnalysisResult, files: list[str]) -> dict[str, Any]:
         for name, run in result.runs.items()
     }
     data = {"file": result.file, "analysis": result.title, "fingerprint": result.fingerprint,
-            "steps": steps, "runs": runs, "outputs": files}
+            "steps": steps, "runs": runs, "notes": list(result.model.notes), "outputs": files}
     if result.stability is not None:
         from reqtool.analyze.stability_search import stability_json
 
@@ -105,6 +105,7 @@ def steps_table(result: AnalysisResult) -> str:
         from reqtool.analyze.stability_output import stability_table
 
         lines.append(stability_table(result.stability, s.design_point_hz))
+    lines += [f"  note: {note}" for note in result.model.notes]
     lines += ["", f"  inputs sha256 {result.fingerprint}"]
     return "\n".join(lines)
 

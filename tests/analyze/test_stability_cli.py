@@ -153,7 +153,7 @@ def test_delay_that_destabilises_is_located(cli: Cli, tmp_path: Path) -> None:
     data = vls1_data()
     data["actuator"]["delay"] = "0.2 s"  # beyond every delay margin (about 0.13 s)
     path = write_variant(tmp_path, data)
-    status, out, err = cli("analyze", str(path), "--stability-only", "--out",
-                           str(tmp_path / "out"))
+    status, _, err = cli("analyze", str(path), "--stability-only", "--out",
+                         str(tmp_path / "out"))
     assert status == 2 and "Traceback" not in err
     assert "stability: the closed loop" in err and "unstable at t =" in err
