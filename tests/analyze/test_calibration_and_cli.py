@@ -86,6 +86,7 @@ def test_lqr_designed_gains(tmp_path: Path) -> None:
     data = vls1_data()
     data["controller"] = {"lqr": {"attitude": 1.0, "rate": 0.1, "integral": 0.1,
                                   "nozzle": 1.0}}
+    del data["bending"], data["stability"]  # the rigid six steps (without the file's notches)
     result = run_analysis(write_variant(tmp_path, data))
     gains = result.model.gains_designed
     assert len(gains) == len(data["vehicle"]["table"])
