@@ -292,7 +292,8 @@ def check_stability(spec: AnalysisSpec, loaded: LoadedYaml, model: FlightModel,
     for time, row in zip(checked, rows, strict=True):
         eigenvalues = np.linalg.eigvals(pl.closed_loop_matrix(row, model.actuator, model.omega,
                                                               model.zeta))
-        _check_rigid(spec, loaded, float(time), row, eigenvalues)
+        _check_rigid(spec, loaded, float(time), row,
+                     np.asarray(eigenvalues, dtype=np.complex128))
         if has_flex(model.flex):  # the modes and filters are flown: their modes count too
             eigenvalues = _check_flexible(spec, loaded, model, float(time), row)
         for eigenvalue in eigenvalues:

@@ -195,11 +195,28 @@ def search_actuator(base: ActuatorCase, bandwidth_hz: float) -> ActuatorCase:
     return ActuatorCase(base.model, TWO_PI * bandwidth_hz, base.zeta, base.delay)
 
 
-def evaluate_point(loop: FrozenLoop, actuator: ActuatorCase, criteria: StabilityCriteria
-                   ) -> StabilityPoint:
-    """Margins, stability and the criteria's verdict at one frozen time."""
-    eigenvalues = loop.eigenvalues(actuator)
-    worst = complex(eigenvalues[int(np.argmax(eigenvalues.real))])
+def meets_criteria(loop: FrozenLoop, actuator: ActuatorCase, criteria: StabilityCriteria
+                   ) -> tuple[bool, list[str]]:
+    """Whether every criterion holds at this time (the searches' question): the margins
+    first, the eigenvalues only when the margins pass."""
+    point = evaluate_point(loop, actuator, criteria, eigenvalues=False)
+    if point.failures:
+        return False, point.failures
+    values = loop.eigenvalues(actuator)
+    worst = complex(values[int(np.argmax(values.real))])
+    if worst.real > STABLE_TOLERANCE:
+        return False, [f"unstable (eigenvalue {worst.real:.3g}{worst.imag:+.3g}j 1/s)"]
+    return True, []
+
+
+def evaluate_point(loop: FrozenLoop, actuator: ActuatorCase, criteria: StabilityCriteria,
+                   eigenvalues: bool = True) -> StabilityPoint:
+    """Margins, stability and the criteria's verdict at one frozen time (``eigenvalues``
+    False: the margins' verdict alone, ``stable`` not computed)."""
+    worst = 0j
+    if eigenvalues:
+        values = loop.eigenvalues(actuator)
+        worst = complex(values[int(np.argmax(values.real))])
     stable = worst.real <= STABLE_TOLERANCE
     m = loop.margins(actuator)
     point = StabilityPoint(

@@ -27,6 +27,7 @@ from reqtool.analyze.stability import (
     all_points,
     file_actuator,
     frozen_loops,
+    meets_criteria,
     search_actuator,
     unstable_error,
 )
@@ -65,11 +66,10 @@ class StabilityResult:
 
 def _feasible(loops: list[FrozenLoop], actuator: ActuatorCase, criteria: StabilityCriteria
               ) -> tuple[bool, list[str]]:
-    failures = []
-    for point in all_points(loops, actuator, criteria):
-        failures += [f"t = {point.time_s:g} s: {f}" for f in point.failures]
-        if failures:
-            return False, failures
+    for loop in loops:
+        ok, failures = meets_criteria(loop, actuator, criteria)
+        if not ok:
+            return False, [f"t = {loop.time:g} s: {f}" for f in failures]
     return True, []
 
 

@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import numpy.typing as npt
-from scipy.optimize import brentq, minimize_scalar
+from scipy.optimize import brentq
 
 FloatArray = npt.NDArray[np.float64]
 ComplexArray = npt.NDArray[np.complex128]
@@ -172,9 +172,15 @@ def _mode_margin(omega: FloatArray, response: ComplexArray, evaluate: Evaluate, 
         best = int(inside[np.argmax(magnitude[inside])])
         low = float(omega[max(best - 1, 0)])
         high = float(omega[min(best + 1, omega.size - 1)])
-        found = minimize_scalar(lambda w: -abs(_scalar(evaluate, w)), bounds=(low, high),
-                                method="bounded", options={"xatol": 1e-10 * high})
-        peak_omega = float(found.x) if -found.fun >= magnitude[best] else float(omega[best])
+        peak_omega = float(omega[best])
+        for _ in range(3):  # vectorised zoom: each pass narrows the bracket 50-fold
+            local = np.linspace(low, high, 101)
+            values = np.abs(evaluate(local))
+            k = int(np.argmax(values))
+            if values[k] > abs(_scalar(evaluate, peak_omega)):
+                peak_omega = float(local[k])
+            step = local[1] - local[0]
+            low, high = max(local[0], peak_omega - step), min(local[-1], peak_omega + step)
     peak = abs(_scalar(evaluate, peak_omega))
     phase_margin = None
     for w in crossings:
