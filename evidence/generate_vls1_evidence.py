@@ -4,7 +4,8 @@ There is no public test data of the VLS-1 actuators, so this script makes some f
 documented actuator model, and every file it writes says so in its header:
 
 * a second-order position loop, natural frequency 70 rad/s (11 Hz) and damping 0.7, the
-  typical TVC actuator of ../shared/reference/domain-notes.md, section 5;
+  typical TVC actuator of comparable vehicles (NASA SP-8114, Solid Rocket Thrust Vector
+  Control, 1974; Greensite, NASA CR-820, 1967);
 * a rate limit of 8 deg/s (the actuator's slew capability; the analysis requires about
   2.5 deg/s with a 1.5 margin);
 * a static gain of 0.995 (load stiffness), so that the steady-state error is 0.5 %.
