@@ -151,7 +151,7 @@ def coefficient_grid(times: FloatArray, table_times: FloatArray, table: FloatArr
     return grid
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def clip(value: float, limit: float) -> float:
     """``value`` limited to ±``limit`` (the identity for ``limit = inf``)."""
     if value > limit:
@@ -161,7 +161,7 @@ def clip(value: float, limit: float) -> float:
     return value
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def sensed_control_law(x: FloatArray, row: FloatArray, flex: FloatArray) -> float:
     """The control law of Fig. 2 on the sensed signals, u_c = K_p·(θ_s - θ_ref) + K_i·z
     + K_d·q_s, with θ_s = θ + Σ σ_att,i·η_i and q_s = q + Σ σ_rate,i·η_i' (bending)."""
@@ -177,7 +177,7 @@ def sensed_control_law(x: FloatArray, row: FloatArray, flex: FloatArray) -> floa
     return value
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def controller_command(x: FloatArray, row: FloatArray, flex: FloatArray) -> float:
     """The nozzle command at the actuator's input (before any delay): the control law
     (``sensed_control_law``; without bending the paper's β_cmd = K_p·(θ - θ_ref) + K_i·z +
@@ -193,7 +193,7 @@ def controller_command(x: FloatArray, row: FloatArray, flex: FloatArray) -> floa
     return value
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def nozzle_angle(x: FloatArray, command: float, beta_max: float, actuator: int) -> float:
     """The nozzle angle β (rad) with the actuator's input ``command``: the clipped command for
     the ideal actuator, the (clipped) actuator state for the lagged ones."""
@@ -202,7 +202,7 @@ def nozzle_angle(x: FloatArray, command: float, beta_max: float, actuator: int) 
     return clip(x[ACT_1], beta_max)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def loop_rates(x: FloatArray, row: FloatArray, wind_factor: float, command: float,
                beta_max: float, rate_limit: float, actuator: int, omega: float, zeta: float,
                flex: FloatArray, dx: FloatArray) -> float:
@@ -251,7 +251,7 @@ def loop_rates(x: FloatArray, row: FloatArray, wind_factor: float, command: floa
     return beta
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _rates_at(x: FloatArray, row: FloatArray, wind_factor: float, command: float,
               actuator: int, omega: float, zeta: float, flex: FloatArray) -> FloatArray:
     dx = np.zeros(x.size)
@@ -260,7 +260,7 @@ def _rates_at(x: FloatArray, row: FloatArray, wind_factor: float, command: float
     return dx
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _command_at(x: FloatArray, row: FloatArray, flex: FloatArray) -> float:
     return controller_command(x, row, flex)
 
