@@ -182,3 +182,28 @@ def test_vls1_step7_and_the_flexible_body_in_the_time_domain(tmp_path: Path) -> 
     filters_only = run_analysis(write_variant(tmp_path, data, "filters.yaml")).steps
     assert filters_only.required_slew_rate_deg_s == pytest.approx(
         flexible.required_slew_rate_deg_s, rel=0.01)  # the filters cause the shift
+
+
+def test_the_campaign_flies_the_modes_and_filters_like_the_six_steps(tmp_path: Path) -> None:
+    """flexible_body on: a zero-dispersion campaign (same integrator, superposition) and the
+    six steps agree on the critical factor and ω_SR, and both differ from the rigid loop."""
+    from reqtool.analyze import campaign_kernel as ck
+    from reqtool.analyze.campaign import campaign_plan, evaluate_samples
+
+    data = vls1_data()
+    data["simulation"]["flexible_body"] = True
+    data["dispersions"] = {"runs": 3, "seed": 1, "vehicle": {"mu_alpha": {"std": "0.00001 %"}}}
+    path = write_variant(tmp_path, data)
+    steps = run_analysis(path).steps
+    assert steps.critical_wind_factor is not None and steps.required_slew_rate_deg_s
+    plan = campaign_plan(path)
+    assert pl.state_layout(plan.model.actuator, plan.model.flex).n_states == 4 + 4 + 4
+    results, _ = evaluate_samples(plan, 0, 3)
+    for row in results:
+        assert row[ck.R_STATUS] == pl.STATUS_OK
+        assert abs(row[ck.R_CRITICAL] - steps.critical_wind_factor) <= steps.factor_resolution
+        assert math.degrees(row[ck.R_REQUIRED_RATE]) == pytest.approx(
+            steps.required_slew_rate_deg_s, rel=5e-3)
+    rigid = run_analysis(Path(__file__).parents[2] / "analyses" / "vls1.yaml").steps
+    assert rigid.required_slew_rate_deg_s is not None
+    assert steps.required_slew_rate_deg_s > 1.03 * rigid.required_slew_rate_deg_s
