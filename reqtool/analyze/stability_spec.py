@@ -101,11 +101,14 @@ class StabilityCriteria(_Strict):
     """The usual frozen-time ascent criteria (loop broken at the actuator command)."""
 
     gain_margin: Decibels = Field(Quantity(6.0, "dB", 6.0, GAIN),
-                                  description="Rigid-body gain margin, below and above")
+                                  description="Rigid-body gain margin, below and above",
+                                  json_schema_extra={"default": "6 dB"})
     phase_margin: MarginAngle = Field(Quantity(30.0, "deg", 30.0, ANGLE),
-                                      description="Rigid-body phase margin")
+                                      description="Rigid-body phase margin",
+                                      json_schema_extra={"default": "30 deg"})
     bending_gain_margin: Decibels = Field(Quantity(6.0, "dB", 6.0, GAIN),
-                                          description="Gain stabilisation of every mode")
+                                          description="Gain stabilisation of every mode",
+                                          json_schema_extra={"default": "6 dB"})
     bending_phase_margin: MarginAngle | None = Field(
         None, description="If given, a mode that is not gain-stabilised passes when it is "
                           "phase-stabilised by at least this much")
