@@ -23,8 +23,9 @@ def point_line(p: StabilityPoint) -> str:
            f" (phase {format_number(m.phase_margin_deg, 3)}°)")
         for m in p.bending)
     verdict = "meets the criteria" if p.criteria_met else "FAILS: " + "; ".join(p.failures)
-    return (f"t = {format_number(p.time_s, 4)} s: gain margin −{_gain(p.gain_margin_low_db)} / "
-            f"+{_gain(p.gain_margin_high_db)}, phase margin {_n(p.phase_margin_deg, 3, '°')} "
+    return (f"t = {format_number(p.time_s, 4)} s: gain margin {_gain(p.gain_margin_low_db)} "
+            f"down / {_gain(p.gain_margin_high_db)} up, phase margin "
+            f"{_n(p.phase_margin_deg, 3, '°')} "
             f"at {_n(p.crossover_hz, 3, ' Hz')}, delay margin {_n(p.delay_margin_s, 3, ' s')}"
             + (f"; bending {bending}" if bending else "") + f" — {verdict}")
 
@@ -48,8 +49,11 @@ def stability_lines(result: StabilityResult, design_point_hz: float | None) -> l
     high = result.max_actuator_bandwidth_hz
     actuator = f"actuator searched: {result.search_actuator}"
     if low is None:
-        lines.append(f"B_w from margins: none — {result.reasons['min_actuator_bandwidth_hz']} "
-                     f"({actuator})")
+        text = f"B_w from margins: none — {result.reasons['min_actuator_bandwidth_hz']}"
+        if design_point_hz is not None:
+            text += (f"; from the slew rate D_P = {format_number(design_point_hz, 3)} Hz, "
+                     "which alone does not make the loop meet its criteria")
+        lines.append(f"{text} ({actuator})")
     else:
         text = f"B_w from margins ≥ {format_number(low, 3)} Hz"
         if high is not None:
