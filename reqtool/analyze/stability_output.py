@@ -13,7 +13,7 @@ def _n(value: float | None, digits: int = 3, unit: str = "") -> str:
 
 
 def _gain(value: float | None) -> str:
-    return "∞ (no phase crossover)" if value is None else f"{format_number(value, 3)} dB"
+    return "∞" if value is None else f"{format_number(value, 3)} dB"  # ∞: no phase crossover
 
 
 def point_line(p: StabilityPoint) -> str:
