@@ -7,29 +7,18 @@ factor (Fig. 12).
 
 from __future__ import annotations
 
-import io
 import math
 from typing import Any
 
 import numpy as np
 
 from reqtool.analyze import AnalysisResult
+from reqtool.analyze.svg import svg_text
 from reqtool.physics import pitch_loop as pl
 
 DEG = 180.0 / math.pi
 _TITLES = {"nominal": "no wind", "wind": "wind × {f:g}", "critical": "critical factor {f:.3g}",
            "loss": "loss-of-control factor {f:.3g}"}
-
-
-def svg_text(figure: Any, salt: str = "reqtool") -> str:
-    """The figure as SVG that is the same bytes for the same figure: no date, and element
-    ids hashed with a fixed salt (matplotlib's default salt is random per process)."""
-    import matplotlib
-
-    buffer = io.StringIO()
-    with matplotlib.rc_context({"svg.hashsalt": salt}):
-        figure.savefig(buffer, format="svg", metadata={"Date": None})
-    return buffer.getvalue()
 
 
 def _svg(figure: Any) -> bytes:

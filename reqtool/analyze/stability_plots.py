@@ -10,8 +10,8 @@ import math
 
 import numpy as np
 
-from reqtool.analyze.plots import svg_text
 from reqtool.analyze.stability_search import StabilityResult
+from reqtool.analyze.svg import svg_text
 
 TWO_PI = 2.0 * math.pi
 

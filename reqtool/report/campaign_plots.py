@@ -13,7 +13,7 @@ def campaign_svgs(record: CampaignRecord) -> dict[str, str]:
     matplotlib.use("Agg")
     from matplotlib.figure import Figure
 
-    from reqtool.analyze.plots import svg_text
+    from reqtool.analyze.svg import svg_text
     plots: dict[str, str] = {}
     for dist in record.distributions:
         kind = result_kind(dist.metric)

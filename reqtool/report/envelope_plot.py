@@ -18,7 +18,7 @@ def envelope_svg(documents: Sequence[DocumentSummary], title: str | None = None)
     """SVG text of the working envelopes of ``documents`` (those with β_max and ω_SR)."""
     import matplotlib
 
-    from reqtool.analyze.plots import svg_text
+    from reqtool.analyze.svg import svg_text
 
     with matplotlib.rc_context({"svg.fonttype": "none"}):
         return svg_text(envelope_figure(documents, title), "reqtool-envelope")
