@@ -7,13 +7,13 @@ factor (Fig. 12).
 
 from __future__ import annotations
 
-import io
 import math
 from typing import Any
 
 import numpy as np
 
 from reqtool.analyze import AnalysisResult
+from reqtool.analyze.svg import svg_text
 from reqtool.physics import pitch_loop as pl
 
 DEG = 180.0 / math.pi
@@ -21,23 +21,22 @@ _TITLES = {"nominal": "no wind", "wind": "wind × {f:g}", "critical": "critical 
            "loss": "loss-of-control factor {f:.3g}"}
 
 
-def svg_text(figure: Any, salt: str = "reqtool") -> str:
-    """The figure as SVG that is the same bytes for the same figure: no date, and element
-    ids hashed with a fixed salt (matplotlib's default salt is random per process)."""
-    import matplotlib
-
-    buffer = io.StringIO()
-    with matplotlib.rc_context({"svg.hashsalt": salt}):
-        figure.savefig(buffer, format="svg", metadata={"Date": None})
-    return buffer.getvalue()
-
-
 def _svg(figure: Any) -> bytes:
     return svg_text(figure).encode("utf-8")
 
 
 def render_plots(result: AnalysisResult) -> dict[str, bytes]:
-    """SVG bytes by plot name: deflection, attitude, wind_profile, slew_rate."""
+    """SVG bytes by plot name: deflection, attitude, wind_profile, slew_rate, and with step 7
+    the Bode and Nichols plots of every frozen time (bode_t25, nichols_t25, ...)."""
+    plots = _time_domain_plots(result)
+    if result.stability is not None:
+        from reqtool.analyze.stability_plots import render_stability_plots
+
+        plots.update(render_stability_plots(result.stability))
+    return plots
+
+
+def _time_domain_plots(result: AnalysisResult) -> dict[str, bytes]:
     import matplotlib
 
     matplotlib.use("Agg")

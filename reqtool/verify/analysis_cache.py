@@ -249,7 +249,7 @@ def record_analysis(path: Path, result: Any, plots: dict[str, str] | None = None
     cache, key, analysis = found
     inputs = cache.six_step_inputs(path, key, analysis)
     record = AnalysisRecord(key, result.title, result.fingerprint,
-                            finite_json(result.steps_dict()), inputs, dict(plots or {}))
+                            finite_json(result.result_values()), inputs, dict(plots or {}))
     cache.store_analysis(path, record)
     return cache.analysis_path(path, key)
 

@@ -144,7 +144,7 @@ class ArtifactStore:
 
             plots = {name: svg.decode("utf-8") for name, svg in render_plots(result).items()}
         record = AnalysisRecord(key, result.title, result.fingerprint,
-                                finite_json(result.steps_dict()), inputs, plots)
+                                finite_json(result.result_values()), inputs, plots)
         self.cache.store_analysis(path, record)
         self.ran += 1
         return record

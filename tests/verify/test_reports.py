@@ -27,10 +27,12 @@ def test_verify_with_report_writes_both_files(project: Path, cli: Cli,
                                               monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.chdir(project)
     status, out, _ = cli("verify", "--no-plots", "--report", "out")
-    assert status == 0
+    assert status == 1  # VLS-TVC-7 fails: the loop has less phase margin than it requires
+    line = next(x for x in out.splitlines() if x.startswith("VLS-TVC-7"))
+    assert "failed" in line and "stability_margin" in line
     assert "wrote out/report.html" in out and "wrote out/traceability.xlsx" in out
     status, out, _ = cli("report", "--no-plots", "--format", "json")
-    assert status == 0 and (project / "out" / "report.json").exists()
+    assert status == 1 and (project / "out" / "report.json").exists()  # VLS-TVC-7 again
 
 
 def test_html_is_deterministic_self_contained_and_escaped(
@@ -103,14 +105,14 @@ def test_report_in_headless_chromium(hostile: Path, tmp_path: Path) -> None:
         assert len(first_cells()) == 8 and first_cells()[0] == "VLS-SYS-1"
         assert not driver.find_element(By.ID, "matrix-pager").is_displayed()  # one page
         Select(driver.find_element(By.ID, "verdict-filter")).select_by_value("not verified")
-        assert first_cells() == ["VLS-TVC-6", "VLS-TVC-7"]
-        assert driver.find_element(By.ID, "shown-count").text == "2 shown"
+        assert first_cells() == ["VLS-TVC-6"]  # VLS-TVC-7 fails on its phase margin
+        assert driver.find_element(By.ID, "shown-count").text == "1 shown"
         reason = driver.find_element(By.CSS_SELECTOR, "#matrix-table tbody td.verdict")
         assert "inspection: to be accepted by a person" in reason.get_attribute("title")
         Select(driver.find_element(By.ID, "verdict-filter")).select_by_value("")
         driver.find_element(By.CSS_SELECTOR, "th[data-col='3']").click()  # sort by verdict
         first = driver.find_element(By.CSS_SELECTOR, "#matrix-table tbody tr td:nth-child(4)")
-        assert first.text == "not verified"
+        assert first.text == "failed"  # VLS-TVC-7, its phase margin
         # The hostile title is text in the page, never markup.
         titles = [td.text for td in driver.find_elements(
             By.CSS_SELECTOR, "#matrix-table tbody tr td:nth-child(3)")]
