@@ -58,12 +58,14 @@ def test_stated_fields_leave_out_conditions(project: Path) -> None:
     assert stated_fields(by_id["VLS-TVC-3"]) == ["min"]  # amplitude: where min holds
     assert stated_fields(by_id["VLS-TVC-7"]) == ["gain_margin", "phase_margin"]
     assert stated_fields(by_id["VLS-SYS-1"]) == ["wind_factor"]
-    # A review covers both margins once accepted; nothing else is asked of it.
+    # An inspection covers the whole requirement once accepted; nothing else is asked of it.
     accepted = verify_project([project / "requirements"], plots=False, accept=True)
-    review = next(v for v in accepted.verdicts if v.id == "VLS-TVC-7")
-    assert review.verdict == "verified" and review.reasons == []
-    again = _by_id(project)["VLS-TVC-7"]
+    inspection = next(v for v in accepted.verdicts if v.id == "VLS-TVC-6")
+    assert inspection.verdict == "verified" and inspection.reasons == []
+    again = _by_id(project)["VLS-TVC-6"]
     assert again.verdict == "verified" and again.reasons == []  # type: ignore[attr-defined]
+    # The margins are checked by the stability analysis: a failure is not signed off.
+    assert next(v for v in accepted.verdicts if v.id == "VLS-TVC-7").verdict == "failed"
 
 
 def test_an_uncovered_field_is_not_accepted(project: Path) -> None:
@@ -90,8 +92,7 @@ def test_every_not_verified_says_why_in_every_format(project: Path, cli: Cli,
     lines = out.splitlines()
     expected = {"VLS-TVC-4": "not verified: evidence/missing.csv: artifact "
                              "'evidence/missing.csv' does not exist",
-                "VLS-TVC-6": "not verified: inspection: to be accepted by a person",
-                "VLS-TVC-7": "not verified: review: to be accepted by a person"}
+                "VLS-TVC-6": "not verified: inspection: to be accepted by a person"}
     for rid, reason in expected.items():
         at = next(i for i, line in enumerate(lines) if line.startswith(rid + " "))
         assert "not verified" in lines[at] and reason in lines[at + 1]
@@ -117,7 +118,7 @@ def test_synthetic_evidence_is_marked_wherever_a_verdict_is(project: Path, cli: 
 
     monkeypatch.chdir(project)
     status, out, _ = cli("verify", "--no-plots", "--report", "out")
-    assert status == 0
+    assert status == 1  # VLS-TVC-7 fails on its phase margin
     line = next(x for x in out.splitlines() if x.startswith("VLS-TVC-2 "))
     assert "verified (synthetic evidence)" in line
     line = next(x for x in out.splitlines() if x.startswith("VLS-TVC-1 "))
