@@ -19,10 +19,12 @@
 # [3] NASA-HDBK-1001, Terrestrial Environment (Climatic) Criteria Handbook (2000): the
 # discrete 1 - cos gust shape; [4] published wind climatology of the Alcântara launch
 # centre (e.g. Fisch, Rev. Bras. Meteorologia, 1999): surface winds 4-6.4 m/s mean, low-level
-# jets of 14-20 m/s near 600 m, no strong jet stream; [5] Greensite, Analysis and Design of
-# Space Vehicle Flight Control Systems (NASA CR-820, 1967) and NASA SP-8114, Solid Rocket
-# Thrust Vector Control (1974): attitude gain 0.6-1.8 °/°, rate gain 0.2-0.5 s, a TVC
-# actuator of about 11 Hz with damping 0.7 and ≈20 ms delay; [6] NASA SP-8036, Effects of
+# jets of 14-20 m/s near 600 m, no strong jet stream; [5] typical figures of comparable
+# vehicles: attitude gain 0.6-1.8 °/°, rate gain 0.2-0.5 s, a TVC actuator of about 11 Hz
+# with damping 0.7 and ≈20 ms delay (the flight-control literature, e.g. Greensite, Analysis
+# and Design of Space Vehicle Flight Control Systems, NASA CR-820, 1967, and NASA SP-8114,
+# Solid Rocket Thrust Vector Control, 1974; gathered as typical values, not checked figure by
+# figure against those documents); [6] NASA SP-8036, Effects of
 # Structural Flexibility on Launch Vehicle Control Systems (1970), and Jang et al., Ares I
 # Flight Control System Design (AIAA GNC Conference, 2010): the modal model of the flexible
 # body, bending filters, and the usual frozen-time criteria (rigid-body gain margin 6 dB
