@@ -90,7 +90,7 @@ requirements:
     kind: operating_time
     min: 60 s
     derived_from: [VLS-SYS-1]
-    rationale: First-stage burn of about 59 s (domain notes, S43 motor).
+    rationale: First-stage burn of about 59 s (S43 motor; a recalled public figure, unverified).
     verified_by:
       - method: inspection
         text: Actuator qualification report, endurance test section.

@@ -190,7 +190,7 @@ class WindCsv(_Strict):
 
 
 class SyntheticWind(_Strict):
-    """The design-shape profile of the domain notes: build-up, plateau, 1 - cos decay."""
+    """The synthetic design-shape wind profile: build-up, plateau, 1 - cos decay."""
 
     peak: SignedSpeed = Field(description="Plateau speed A (signed, pitch plane)")
     build_up_altitude: PositiveLength = Field(description="H_l, top of the build-up")
