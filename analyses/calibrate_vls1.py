@@ -5,9 +5,10 @@
     python analyses/calibrate_vls1.py --fit --write    # ... and write the result into the file
 
 Tuned inputs (10): the synthetic wind plateau A; the gust amplitude, altitude, ramp and
-plateau; K_p, K_i, K_d (bounded to the typical ranges of comparable vehicles, cited in the file); the pitch program's two
-gravity-turn rate factors ε_1 (before 30 s) and ε_2 (after). The pitch program is the
-gravity turn dθ/dt = (1 + ε)·g·sin θ / u(t) from a 3° kick at 10 s, tabulated every 2.5 s.
+plateau; K_p, K_i, K_d (bounded to the typical ranges of comparable vehicles, cited in the
+file); the pitch program's two gravity-turn rate factors ε_1 (before 30 s) and ε_2
+(after). The pitch program is the gravity turn dθ/dt = (1 + ε)·g·sin θ / u(t) from a 3°
+kick at 10 s, tabulated every 2.5 s.
 Cost: the sum of squared relative errors of the five independent outcomes (no-wind and
 wind deflections, critical and loss factors, ω_SR); D_P follows from ω_SR by Eq. 16.
 Every evaluation is a full six-step run (``reqtool.analyze``) at a 0.001 factor resolution.

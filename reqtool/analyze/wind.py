@@ -1,9 +1,9 @@
 """Wind profiles: v_z,wind in the pitch plane vs altitude (or flight time), unit factor.
 
 Three sources: an inline table, a CSV file, or the built-in synthetic design shape of
-launch-vehicle wind design (build-up from the ground to H_l, plateau, 1 - cos decay to zero at H_f), each
-optionally with a discrete 1 - cos gust added. The multiplying factor of Section 4.4 is
-applied by the simulator, not here. Wind enters Eq. 14-15 through α = (w - v_wind)/u.
+launch-vehicle wind design (build-up from the ground to H_l, plateau, 1 - cos decay to zero
+at H_f), each optionally with a discrete 1 - cos gust added. The multiplying factor of
+Section 4.4 is applied by the simulator, not here. Wind enters Eq. 14-15 through α = (w - v_wind)/u.
 """
 
 from __future__ import annotations
@@ -80,9 +80,9 @@ class WindProfile:
 
 def synthetic_speed(altitude: FloatArray, peak: float, build_up: float, decay_start: float,
                     decay_end: float) -> FloatArray:
-    """The design shape: A/(1-c)·[(h/H_l)^c - c·h/H_l] below H_l (c = 0.9, so 10·A·[...]; the
-    shape documented in analyses/vls1.yaml), A up to the decay, (A/2)[1 - cos(π (h - H_f)/(H_f - top))] in the
-    decay, zero above H_f and below ground."""
+    """The design shape: A/(1-c)·[(h/H_l)^c - c·h/H_l] below H_l (c = 0.9, so 10·A·[...]),
+    A up to the decay, (A/2)[1 - cos(π (h - H_f)/(H_f - top))] in the decay, zero above H_f
+    and below ground."""
     h = np.asarray(altitude, dtype=np.float64)
     c = BUILD_UP_EXPONENT
     ratio = np.clip(h / build_up, 0.0, 1.0)
