@@ -4,35 +4,12 @@ from __future__ import annotations
 
 import json
 import re
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import pytest
 
-from tests.analyze.helpers import vls1_data, write_variant
-
-LOCATION = re.compile(r"^(?P<file>[^:]+):(?P<line>\d+):(?P<col>\d+): (?P<message>.+)$")
-
-
-def _error(cli: Callable[..., tuple[int, str, str]], path: Path, tmp_path: Path,
-           ) -> tuple[str, int]:
-    status, out, err = cli("analyze", str(path), "--out", str(tmp_path / "out"))
-    assert status == 2, (out, err)
-    assert "Traceback" not in err and "nan" not in out.lower()
-    lines = err.strip().splitlines()
-    assert len(lines) == 1, err
-    match = LOCATION.match(lines[0])
-    assert match is not None, lines[0]
-    assert match["file"] == str(path)
-    return match["message"], int(match["line"])
-
-
-def _line_of(path: Path, needle: str, after: int = 0) -> int:
-    for number, line in enumerate(path.read_text(encoding="utf-8").splitlines(), start=1):
-        if number > after and needle in line:
-            return number
-    raise AssertionError(needle)
+from tests.analyze.helpers import line_of, located_error, vls1_data, write_variant
 
 
 def test_unstable_closed_loop(cli: Any, tmp_path: Path) -> None:
@@ -40,10 +17,10 @@ def test_unstable_closed_loop(cli: Any, tmp_path: Path) -> None:
     for row in data["controller"]["gains"]:
         row["K_p"] = "0.1 deg/deg"
     path = write_variant(tmp_path, data)
-    message, line = _error(cli, path, tmp_path)
+    message, line = located_error(cli, path, tmp_path)
     assert "closed loop is unstable at t =" in message and "controller.gains[" in message
     assert "raise K_p" in message
-    assert line == _line_of(path, "gains:") + 1
+    assert line == line_of(path, "gains:") + 1
 
 
 @pytest.mark.parametrize("what", ["unsorted", "duplicate"])
@@ -52,7 +29,7 @@ def test_table_times_unsorted_or_duplicate(cli: Any, tmp_path: Path, what: str) 
     table = data["vehicle"]["table"]
     table[2]["t"] = table[0]["t"] if what == "unsorted" else table[1]["t"]
     path = write_variant(tmp_path, data)
-    message, _ = _error(cli, path, tmp_path)
+    message, _ = located_error(cli, path, tmp_path)
     expected = "out of order" if what == "unsorted" else "duplicate"
     assert f"vehicle.table[2].t: {expected}" in message
     assert "strictly increasing" in message
@@ -83,7 +60,7 @@ def test_negative_or_nan_coefficient(cli: Any, tmp_path: Path, field: str, value
     data = vls1_data()
     data["vehicle"]["table"][1][field] = float("nan") if value == ".nan" else value
     path = write_variant(tmp_path, data)
-    message, _ = _error(cli, path, tmp_path)
+    message, _ = located_error(cli, path, tmp_path)
     assert message.startswith(f"vehicle.table.1.{field}: ") and expected in message
 
 
@@ -105,7 +82,7 @@ def test_no_crossing_up_to_max_is_a_result_not_an_error(cli: Any, tmp_path: Path
     assert status == 0 and "critical factor > 1.5" in out
     data["criteria"]["wind_factor_search"].update({"min": 20.0, "max": 30.0})
     path = write_variant(tmp_path, data)
-    message, _ = _error(cli, path, tmp_path)
+    message, _ = located_error(cli, path, tmp_path)
     assert "criteria.wind_factor_search.min: the search range brackets nothing" in message
 
 
@@ -115,18 +92,18 @@ def test_a_step_outside_rk4_stability_is_refused_before_flying(cli: Any,
     data["actuator"].update({"model": "second_order", "bandwidth": "11 Hz", "damping": 0.7})
     data["simulation"]["step"] = "60 ms"  # ω_n·dt = 4.1: outside RK4's stability region
     path = write_variant(tmp_path, data)
-    message, line = _error(cli, path, tmp_path)
+    message, line = located_error(cli, path, tmp_path)
     assert re.match(r"simulation\.step: 0\.06 s is too coarse for RK4 on the fastest mode "
                     r"of the loop, the actuator mode λ = ", message), message
     assert "the largest step that works is 0.0" in message
-    assert line == _line_of(path, "step: 60 ms")
+    assert line == line_of(path, "step: 60 ms")
 
 
 def test_unknown_field_and_missing_field(cli: Any, tmp_path: Path) -> None:
     data = vls1_data()
     data["actuator"]["betamax"] = data["actuator"].pop("beta_max")
     path = write_variant(tmp_path, data)
-    message, _ = _error(cli, path, tmp_path)
+    message, _ = located_error(cli, path, tmp_path)
     assert message == "missing field 'actuator.beta_max'; add it" or "betamax" in message
 
 
@@ -134,6 +111,6 @@ def test_unit_mismatch_names_the_field(cli: Any, tmp_path: Path) -> None:
     data = vls1_data()
     data["actuator"]["beta_max"] = "3 deg/s"
     path = write_variant(tmp_path, data)
-    message, line = _error(cli, path, tmp_path)
+    message, line = located_error(cli, path, tmp_path)
     assert message.startswith("actuator.beta_max: ") and "angle" in message
-    assert line == _line_of(path, "beta_max:")
+    assert line == line_of(path, "beta_max:")

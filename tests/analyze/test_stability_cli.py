@@ -11,30 +11,9 @@ from typing import Any
 
 import pytest
 
-from tests.analyze.helpers import vls1_data, write_variant
+from tests.analyze.helpers import line_of, located_error, vls1_data, write_variant
 
-LOCATION = re.compile(r"^(?P<file>[^:]+):(?P<line>\d+):(?P<col>\d+): (?P<message>.+)$")
 Cli = Callable[..., tuple[int, str, str]]
-
-
-def _error(cli: Cli, path: Path, tmp_path: Path) -> tuple[str, int]:
-    status, out, err = cli("analyze", str(path), "--stability-only", "--out",
-                           str(tmp_path / "out"))
-    assert status == 2, (out, err)
-    assert "Traceback" not in err and "nan" not in out.lower()
-    lines = err.strip().splitlines()
-    assert len(lines) == 1, err
-    match = LOCATION.match(lines[0])
-    assert match is not None, lines[0]
-    assert match["file"] == str(path)
-    return match["message"], int(match["line"])
-
-
-def _line_of(path: Path, needle: str, after: int = 0) -> int:
-    for number, line in enumerate(path.read_text(encoding="utf-8").splitlines(), start=1):
-        if number > after and needle in line:
-            return number
-    raise AssertionError(needle)
 
 
 def test_stability_only_json_has_the_pinned_names(cli: Cli, tmp_path: Path) -> None:
@@ -121,17 +100,17 @@ BAD = {
 
 @pytest.mark.parametrize("case", list(BAD))
 def test_bad_stability_input(cli: Cli, tmp_path: Path, case: str) -> None:
-    where, value, expected, line_of = BAD[case]
+    where, value, expected, needle = BAD[case]
     data = vls1_data()
     if case == "bandwidth search brackets nothing":  # a loop that any actuator satisfies
         data["stability"]["criteria"] = {"gain_margin": "1 dB", "phase_margin": "1 deg",
                                          "bending_gain_margin": "1 dB"}
     _set(data, where, value)
     path = write_variant(tmp_path, data)
-    message, line = _error(cli, path, tmp_path)
+    message, line = located_error(cli, path, tmp_path, "--stability-only")
     assert expected in message, message
-    if line_of is not None:
-        assert line == _line_of(path, line_of)
+    if needle is not None:
+        assert line == line_of(path, needle)
 
 
 def test_unstable_flexible_loop_is_reported_with_its_eigenvalue(cli: Cli,
@@ -139,7 +118,7 @@ def test_unstable_flexible_loop_is_reported_with_its_eigenvalue(cli: Cli,
     data = vls1_data()
     del data["controller"]["filters"]
     path = write_variant(tmp_path, data)
-    message, _ = _error(cli, path, tmp_path)
+    message, _ = located_error(cli, path, tmp_path, "--stability-only")
     assert "unstable at t = 10 s" in message and "eigenvalue" in message
     assert "Hz" in message and "margin" in message  # no margins for an unstable loop
     data["simulation"]["flexible_body"] = True  # the six steps refuse it too, located
