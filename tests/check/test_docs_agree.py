@@ -7,6 +7,8 @@ import re
 from collections.abc import Callable
 from pathlib import Path
 
+import pytest
+
 from reqtool.check.rules import RULES
 from reqtool.check.runner import check_paths
 from reqtool.cli.main import build_parser
@@ -76,3 +78,17 @@ def test_default_paths_and_exclude_come_from_the_config(
     result = check_paths(config_file=config)
     assert [Path(f).name for f in result.files] == ["a.yaml"]
     assert result.exit_status == 0
+
+
+def test_readme_shows_what_check_prints(cli: Callable[..., tuple[int, str, str]],
+                                        monkeypatch: pytest.MonkeyPatch) -> None:
+    """The README's "What it prints" block is the output of the command it names."""
+    section = README.split("## What it prints", 1)[1]
+    command = re.search(r"`(reqtool check [^`]+)`", section)
+    block = re.search(r"```\n(.*?)```", section, re.S)
+    assert command is not None and block is not None
+    monkeypatch.chdir(ROOT)
+    monkeypatch.setenv("NO_COLOR", "1")
+    status, out, _ = cli(*command[1].split()[1:])
+    assert status == 1  # the bandwidth without amplitude
+    assert out == block[1]
