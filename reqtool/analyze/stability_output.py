@@ -12,8 +12,15 @@ def _n(value: float | None, digits: int = 3, unit: str = "") -> str:
     return "none" if value is None else f"{format_number(value, digits)}{unit}"
 
 
-def _gain(value: float | None) -> str:
-    return "∞" if value is None else f"{format_number(value, 3)} dB"  # ∞: no phase crossover
+def gain_text(value: float | None) -> str:
+    """A gain margin as the text, the report and the plot titles show it: positive dB when
+    stable, ∞ when there is no phase crossover on that side."""
+    return "∞" if value is None else f"{format_number(value, 3)} dB"
+
+
+def gain_margins_text(p: StabilityPoint) -> str:
+    """Both rigid-body gain margins of one frozen time: ``15.8 dB down / ∞ up``."""
+    return f"{gain_text(p.gain_margin_low_db)} down / {gain_text(p.gain_margin_high_db)} up"
 
 
 def point_line(p: StabilityPoint) -> str:
@@ -23,8 +30,8 @@ def point_line(p: StabilityPoint) -> str:
            f" (phase {format_number(m.phase_margin_deg, 3)}°)")
         for m in p.bending)
     verdict = "meets the criteria" if p.criteria_met else "FAILS: " + "; ".join(p.failures)
-    return (f"t = {format_number(p.time_s, 4)} s: gain margin {_gain(p.gain_margin_low_db)} "
-            f"down / {_gain(p.gain_margin_high_db)} up, phase margin "
+    return (f"t = {format_number(p.time_s, 4)} s: gain margin {gain_margins_text(p)}, "
+            "phase margin "
             f"{_n(p.phase_margin_deg, 3, '°')} "
             f"at {_n(p.crossover_hz, 3, ' Hz')}, delay margin {_n(p.delay_margin_s, 3, ' s')}"
             + (f"; bending {bending}" if bending else "") + f" — {verdict}")

@@ -10,14 +10,20 @@ import math
 
 import numpy as np
 
+from reqtool.analyze.stability_output import gain_margins_text, gain_text
 from reqtool.analyze.stability_search import StabilityResult
 from reqtool.analyze.svg import svg_text
+from reqtool.load.quantities import format_number
 
 TWO_PI = 2.0 * math.pi
 
 
 def _tag(time_s: float) -> str:
     return f"t{time_s:g}".replace(".", "_")
+
+
+def _pm(value: float | None) -> str:
+    return "none" if value is None else f"{format_number(value, 3)}°"
 
 
 def render_stability_plots(result: StabilityResult) -> dict[str, bytes]:
@@ -53,15 +59,14 @@ def render_stability_plots(result: StabilityResult) -> dict[str, bytes]:
             bottom.annotate(f"PM {point.phase_margin_deg:.3g}° at {point.crossover_hz:.3g} Hz",
                             (point.crossover_hz, -180.0 + point.phase_margin_deg),
                             fontsize=8, color="g")
-        for mode in point.bending:
-            top.annotate(f"mode {mode.frequency_hz:.3g} Hz: GM {mode.gain_margin_db:.3g} dB",
-                         (mode.peak_hz, -mode.gain_margin_db), fontsize=8, color="r")
-        margins = [f"GM −{point.gain_margin_low_db:.3g} dB" if point.gain_margin_low_db
-                   is not None else "GM below: ∞",
-                   f"+{point.gain_margin_high_db:.3g} dB" if point.gain_margin_high_db
-                   is not None else "above: ∞"]
-        top.set(ylabel="|L| (dB)", title=f"Loop broken at the nozzle command, {title} "
-                f"({', '.join(margins)})")
+        for number, mode in enumerate(point.bending):  # in the legend: labels never overlap
+            top.plot([mode.peak_hz], [-mode.gain_margin_db], "v", color=f"C{number + 1}",
+                     label=f"mode {format_number(mode.frequency_hz, 3)} Hz: GM "
+                           f"{gain_text(mode.gain_margin_db)}")
+        if point.bending:
+            top.legend(loc="lower left", fontsize=8)
+        top.set(ylabel="|L| (dB)", title=f"Loop broken at the nozzle command, {title}\n"
+                f"GM {gain_margins_text(point)}, PM {_pm(point.phase_margin_deg)}")
         bottom.set(xlabel="frequency (Hz)", ylabel="∠L (deg)")
         top.grid(alpha=0.3, which="both")
         bottom.grid(alpha=0.3, which="both")

@@ -136,3 +136,32 @@ def test_delay_that_destabilises_is_located(cli: Cli, tmp_path: Path) -> None:
                          str(tmp_path / "out"))
     assert status == 2 and "Traceback" not in err
     assert "stability: the closed loop" in err and "unstable at t =" in err
+
+
+def _svg_texts(svg: str) -> list[str]:
+    return re.findall(r"<!-- (.*?) -->", svg)
+
+
+def test_bode_titles_state_the_margins_the_text_and_json_state(cli: Cli, tmp_path: Path) -> None:
+    path = write_variant(tmp_path, vls1_data())
+    out_dir = tmp_path / "out"
+    status, out, err = cli("analyze", str(path), "--stability-only", "--format", "json",
+                           "--out", str(out_dir))
+    assert status == 0, err
+    points = json.loads(out)["stability"]["points"]
+    status, text, err = cli("analyze", str(path), "--stability-only", "--no-plots")
+    assert status == 0, err
+    for point in points:
+        low, high = point["gain_margin_low_db"], point["gain_margin_high_db"]
+        assert low > 0  # positive dB when stable, as the JSON pins it
+        expected = f"{low:.3g} dB down / " + ("∞" if high is None else f"{high:.3g} dB") + " up"
+        svg = (out_dir / f"variant_bode_t{point['time_s']:g}.svg").read_text(encoding="utf-8")
+        texts = _svg_texts(svg)
+        assert any(t.startswith(f"GM {expected}") for t in texts), texts
+        assert not any("GM −" in t or "GM -" in t for t in texts)
+        assert f"t = {point['time_s']:g} s: gain margin {expected}" in text
+        # the bending labels sit in the legend (one column, never on top of each other)
+        legend = svg[svg.index('<g id="legend_1">'):]
+        for mode in point["bending"]:
+            label = f"mode {mode['frequency_hz']:.3g} Hz: GM {mode['gain_margin_db']:.3g} dB"
+            assert label in _svg_texts(legend), label
