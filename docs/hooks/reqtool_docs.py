@@ -26,6 +26,7 @@ fails when a committed page differs from what the code generates, and builds the
 from __future__ import annotations
 
 import contextlib
+import enum
 import io
 import re
 import shlex
@@ -42,7 +43,7 @@ from pydantic.fields import FieldInfo
 from reqtool.check.rules import RULES
 from reqtool.load import model
 from reqtool.load.model import QuantityField
-from reqtool.load.quantities import KINDS
+from reqtool.load.quantities import KINDS, Quantity, format_number
 
 DOCS = Path(__file__).resolve().parents[1]
 GENERATED_PAGES = ("reference/format.md", "reference/rules.md", "reference/analysis-format.md",
@@ -101,6 +102,33 @@ def _cell(text: str) -> str:
     return text.replace("|", "\\|").replace("\n", " ")
 
 
+def _default_text(info: FieldInfo) -> str:
+    """The required column as a user reads it: ``yes``, ``no`` or ``no (default `6 dB`)``;
+    a nested section's default reads "all unset" or "see its section", never a Python repr."""
+    if info.is_required():
+        return "yes"
+    value = info.get_default(call_default_factory=True)
+    if value is None or value in ([], {}, ()):
+        return "no"
+    if isinstance(value, BaseModel):
+        fields = [getattr(value, name) for name in type(value).model_fields]
+        if all(field is None or field in ([], {}) for field in fields):
+            return "no (default: all unset)"
+        name = type(value).__name__
+        return f"no (default: see [{name}](#{name.lower()}))"
+    if isinstance(value, Quantity):
+        return f"no (default `{value}`)"
+    if isinstance(value, enum.Enum):
+        value = value.value
+    if isinstance(value, bool):
+        return f"no (default `{str(value).lower()}`)"
+    if isinstance(value, float):
+        return f"no (default `{format_number(value, 6)}`)"
+    if isinstance(value, (list, tuple)):
+        return "no (default `[" + ", ".join(str(v) for v in value) + "]`)"
+    return f"no (default `{value}`)"
+
+
 def _field_table(cls: type[BaseModel], skip: frozenset[str] = frozenset()) -> list[str]:
     lines = ["| field | type | canonical unit | required | description |",
              "| --- | --- | --- | --- | --- |"]
@@ -114,10 +142,7 @@ def _field_table(cls: type[BaseModel], skip: frozenset[str] = frozenset()) -> li
         text, unit = _describe(annotation)
         if name in ("id", "derived_from"):
             text = text.replace("text", "id")
-        required = "yes" if info.is_required() else "no"
-        if not info.is_required() and info.default not in (None, [], {}) and not callable(
-                info.default):
-            required += f" (default `{info.default}`)"
+        required = _default_text(info)
         lines.append(f"| `{name}` | {_cell(text)} | {unit or '—'} | {required} | "
                      f"{_cell(_description(name, info))} |")
     return lines

@@ -39,3 +39,20 @@ def test_pages_hold_their_generated_text_between_markers() -> None:
     assert hook.regenerate(lone) == "# Format\n\n" + fmt[fmt.index("<!-- reqtool:format"):]
     # The site shows no marker.
     assert "reqtool:" not in hook.strip_markers(fmt)
+
+
+def test_generated_pages_show_defaults_as_a_user_writes_them() -> None:
+    """No Python repr leaks into a reference page: a quantity's default reads ``6 dB``, a
+    section's default "all unset" or "see" its section, a required field "yes"."""
+    hook = _hook()
+    pages = {"format": hook.format_reference(), "analysis": hook.analysis_reference()}
+    for name, text in pages.items():
+        for leak in ("Quantity(", "PydanticUndefined", "=None ", "QuantityKind"):
+            assert leak not in text, f"{name}: {leak}"
+    analysis = pages["analysis"]
+    assert "| `gain_margin` | quantity: gain, e.g. `6 dB` | dB | no (default `6 dB`) |" in analysis
+    assert "| `phase_margin` | quantity: angle, e.g. `5 deg` | deg | no (default `30 deg`) |" \
+        in analysis
+    assert "no (default: see [StabilityCriteria](#stabilitycriteria))" in analysis
+    assert "| `vehicle` | mapping ([VehicleDispersions](#vehicledispersions)) | — | no " \
+        "(default: all unset) |" in analysis
