@@ -40,6 +40,7 @@ from reqtool.load.quantities import (
     PER_SECOND_SQUARED,
     SPEED,
     Quantity,
+    format_number,
 )
 from reqtool.load.yaml_reader import LoadedYaml, PathKey, read_yaml
 
@@ -202,7 +203,9 @@ class SyntheticWind(_Strict):
         if not (self.build_up_altitude.value <= self.decay_start.value
                 < self.decay_end.value):
             raise PydanticCustomError(
-                "invalid_value", "need build_up_altitude <= decay_start < decay_end")
+                "invalid_value", "need build_up_altitude <= decay_start < decay_end (got "
+                f"{self.build_up_altitude}, {self.decay_start}, {self.decay_end}); "
+                "reorder them")
         return self
 
 
@@ -254,13 +257,21 @@ class Simulation(_Strict):
     @model_validator(mode="after")
     def _window(self) -> Simulation:
         if not self.end.value > self.start.value:
-            raise PydanticCustomError("invalid_value", "'end' must be after 'start'")
-        if self.step.value > (self.end.value - self.start.value) / 10:
-            raise PydanticCustomError("invalid_value",
-                                      "'step' must be at most a tenth of the window")
-        if (self.end.value - self.start.value) / self.step.value > 5e6:
-            raise PydanticCustomError("invalid_value", "more than 5 million steps; "
-                                      "enlarge 'step' or shorten the window")
+            raise PydanticCustomError(
+                "invalid_value", f"end {self.end} is not after start {self.start}; give an "
+                f"'end' later than {self.start} (or swap the two)")
+        window = self.end.value - self.start.value
+        if self.step.value > window / 10:
+            raise PydanticCustomError(
+                "invalid_value", f"step {self.step} is more than a tenth of the "
+                f"{format_number(window, 4)} s window; give at most "
+                f"{format_number(window / 10, 3)} s, e.g. '10 ms'")
+        if window / self.step.value > 5e6:
+            raise PydanticCustomError(
+                "invalid_value", f"step {self.step} makes "
+                f"{format_number(window / self.step.value, 3)} steps over the "
+                f"{format_number(window, 4)} s window (at most 5 million); give a step of at "
+                f"least {format_number(window / 5e6 * 1e3, 3)} ms or shorten the window")
         return self
 
 
@@ -275,7 +286,9 @@ class Search(_Strict):
     @model_validator(mode="after")
     def _range(self) -> Search:
         if not self.max > self.min:
-            raise PydanticCustomError("invalid_value", "'max' must be greater than 'min'")
+            raise PydanticCustomError(
+                "invalid_value", f"max {self.max:g} is not greater than min {self.min:g}; "
+                f"give a 'max' above {self.min:g} (or swap the two)")
         return self
 
 

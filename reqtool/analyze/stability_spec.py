@@ -34,6 +34,7 @@ from reqtool.load.quantities import (
     FREQUENCY,
     GAIN,
     Quantity,
+    format_number,
 )
 from reqtool.load.yaml_reader import LoadedYaml
 
@@ -45,7 +46,8 @@ SignedModalGain = Annotated[Quantity, QuantityField((ACCELERATION_PER_ANGLE,), N
 Slope = Annotated[Quantity, QuantityField((ANGLE_PER_LENGTH,), None)]
 Decibels = Annotated[Quantity, QuantityField((GAIN,), "nonnegative")]
 MarginAngle = Annotated[Quantity, QuantityField((ANGLE,), "nonnegative")]
-PositiveDecibels = Annotated[Quantity, QuantityField((GAIN,))]
+# Any sign, so that a zero or negative notch depth gets the located message with a fix.
+AnyDecibels = Annotated[Quantity, QuantityField((GAIN,), None)]
 
 
 class _Strict(BaseModel):
@@ -72,7 +74,7 @@ class NotchSpec(_Strict):
     frequency: AnyFrequency = Field(description="Centre frequency")
     width: AnyFrequency = Field(description="Half-power width of the notch's poles, "
                                             "< frequency")
-    depth: PositiveDecibels = Field(description="Attenuation at the centre frequency")
+    depth: AnyDecibels = Field(description="Attenuation at the centre frequency")
 
 
 class TransferFunctionSpec(_Strict):
@@ -145,16 +147,25 @@ def check_stability_inputs(bending: list[BendingModeSpec] | None,
         path: tuple[str | int, ...] = ("controller", "filters", index)
         if item.lowpass is not None and not item.lowpass.frequency.value > 0:
             raise _error(loaded, (*path, "lowpass", "frequency"),
-                         "the low-pass frequency must be greater than zero")
+                         f"the low-pass frequency must be greater than zero (got "
+                         f"{item.lowpass.frequency}); give the corner frequency, e.g. '6 Hz'")
         if item.notch is not None:
             notch = item.notch
             if not notch.frequency.value > 0:
                 raise _error(loaded, (*path, "notch", "frequency"),
-                             "the notch frequency must be greater than zero")
+                             f"the notch frequency must be greater than zero (got "
+                             f"{notch.frequency}); give the mode's frequency, e.g. '3 Hz'")
             if not 0 < notch.width.value < notch.frequency.value:
                 raise _error(loaded, (*path, "notch", "width"),
-                             f"the notch is {notch.width} wide at {notch.frequency}: the "
-                             "width must be positive and smaller than the notch frequency")
+                             f"width {notch.width} at the notch frequency {notch.frequency}: "
+                             f"the width must be positive and below the frequency "
+                             f"{notch.frequency}, e.g. "
+                             f"'{_in_unit_of(notch.frequency, notch.frequency.value / 3)}'")
+            if not notch.depth.value > 0:
+                raise _error(loaded, (*path, "notch", "depth"),
+                             f"depth {notch.depth}: the depth is the attenuation at the "
+                             "centre, a positive number of dB, e.g. "
+                             f"'{_positive_depth(notch.depth)}'")
         if item.transfer_function is not None:
             _check_transfer_function(item.transfer_function, (*path, "transfer_function"),
                                      loaded)
@@ -164,15 +175,30 @@ def check_stability_inputs(bending: list[BendingModeSpec] | None,
         for index in range(1, len(stability.times)):
             if not stability.times[index].value > stability.times[index - 1].value:
                 raise _error(loaded, ("stability", "times", index),
-                             "frozen times must be strictly increasing")
+                             f"frozen times must be strictly increasing ({stability.times[index]}"
+                             f" follows {stability.times[index - 1]}); sort them and drop "
+                             "repeats")
     search = stability.bandwidth_search
     if search is not None:
         if not search.min.value > 0:
             raise _error(loaded, ("stability", "bandwidth_search", "min"),
-                         "the search's minimum bandwidth must be greater than zero")
+                         f"the search's minimum bandwidth must be greater than zero (got "
+                         f"{search.min}), e.g. '0.1 Hz'")
         if not search.max.value > search.min.value * 1.05:
             raise _error(loaded, ("stability", "bandwidth_search", "max"),
-                         "'max' must be above 'min' (by at least 5 %)")
+                         f"max {search.max} must be above min {search.min} by at least 5 %, "
+                         f"e.g. '{_in_unit_of(search.max, search.min.value * 10)}'")
+
+
+def _in_unit_of(like: Quantity, canonical: float) -> str:
+    """``canonical`` (in the kind's canonical unit) written in the unit of ``like``."""
+    if like.value == 0 or like.magnitude == 0:
+        return f"{format_number(canonical, 3)} {like.kind.canonical}"
+    return f"{format_number(canonical * like.magnitude / like.value, 3)} {like.unit}"
+
+
+def _positive_depth(depth: Quantity) -> str:
+    return f"{format_number(abs(depth.value), 3)} dB" if depth.value < 0 else "20 dB"
 
 
 def _check_transfer_function(tf: TransferFunctionSpec, path: tuple[str | int, ...],

@@ -114,3 +114,32 @@ def test_unit_mismatch_names_the_field(cli: Any, tmp_path: Path) -> None:
     message, line = located_error(cli, path, tmp_path)
     assert message.startswith("actuator.beta_max: ") and "angle" in message
     assert line == line_of(path, "beta_max:")
+
+
+@pytest.mark.parametrize(("change", "expected"), [
+    ({"start": "55 s", "end": "10 s"},
+     "simulation: end 10 s is not after start 55 s; give an 'end' later than 55 s"),
+    ({"step": "10 s"}, "simulation: step 10 s is more than a tenth of the 45 s window; give "
+                       "at most 4.5 s, e.g. '10 ms'"),
+    ({"step": "0.001 ms"}, "simulation: step 0.001 ms makes 45000000 steps over the 45 s "
+                           "window (at most 5 million); give a step of at least 0.009 ms"),
+])
+def test_simulation_window_errors_show_the_values_and_a_fix(cli: Any, tmp_path: Path,
+                                                            change: dict[str, str],
+                                                            expected: str) -> None:
+    data = vls1_data()
+    data["simulation"].update(change)
+    path = write_variant(tmp_path, data)
+    message, line = located_error(cli, path, tmp_path)
+    assert message.startswith(expected), message
+    assert line == line_of(path, "simulation:")
+
+
+def test_search_range_error_shows_both_values(cli: Any, tmp_path: Path) -> None:
+    data = vls1_data()
+    search = data["criteria"]["wind_factor_search"]
+    search["min"], search["max"] = search["max"], search["min"]
+    path = write_variant(tmp_path, data)
+    message, _ = located_error(cli, path, tmp_path)
+    assert (f"max {search['max']:g} is not greater than min {search['min']:g}; give a 'max' "
+            f"above {search['min']:g}") in message, message

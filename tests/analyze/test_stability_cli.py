@@ -81,8 +81,23 @@ BAD = {
     "negative mode frequency": ("bending.1.frequency", "-8 Hz", "bending.1.frequency",
                                 "frequency: -8 Hz"),
     "notch wider than its frequency": ("controller.filters.0.notch.width", "4 Hz",
-                                       "the width must be positive and smaller than the notch "
-                                       "frequency", "width: 4 Hz"),
+                                       "width 4 Hz at the notch frequency 3 Hz: the width must "
+                                       "be positive and below the frequency 3 Hz, e.g. '1 Hz'",
+                                       "width: 4 Hz"),
+    "notch width in rad/s": ("controller.filters.0.notch.width", "30 rad/s",
+                             "below the frequency 3 Hz, e.g. '1 Hz'", "width: 30 rad/s"),
+    "negative notch depth": ("controller.filters.0.notch.depth", "-30 dB",
+                             "depth -30 dB: the depth is the attenuation at the centre, a "
+                             "positive number of dB, e.g. '30 dB'", "depth: -30 dB"),
+    "zero notch depth": ("controller.filters.0.notch.depth", "0 dB", "e.g. '20 dB'",
+                         "depth: 0 dB"),
+    "zero low-pass frequency": ("controller.filters.1", {"lowpass": {"frequency": "0 Hz",
+                                                                      "damping": 0.7}},
+                                "the low-pass frequency must be greater than zero (got 0 Hz); "
+                                "give the corner frequency, e.g. '6 Hz'", "frequency: 0 Hz"),
+    "frozen times out of order": ("stability.times", ["25 s", "10 s"],
+                                  "frozen times must be strictly increasing (10 s follows "
+                                  "25 s)", None),
     "non-proper transfer function": ("controller.filters.1",
                                      {"transfer_function": {"num": [1, 2, 3], "den": [1, 20]}},
                                      "not proper", "num:"),
@@ -95,6 +110,10 @@ BAD = {
     "unknown criterion": ("stability.criteria.gain", "6 dB", "unknown field", None),
     "bandwidth search brackets nothing": ("stability.bandwidth_search.min", "10 Hz",
                                           "brackets nothing", "min: 10 Hz"),
+    "bandwidth search max below min": ("stability.bandwidth_search",
+                                       {"min": "2 Hz", "max": "1 Hz"},
+                                       "max 1 Hz must be above min 2 Hz by at least 5 %, "
+                                       "e.g. '20 Hz'", "max: 1 Hz"),
 }
 
 
