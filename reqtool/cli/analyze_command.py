@@ -18,7 +18,10 @@ def register(subparsers: Any) -> None:
         description="Run the six steps of the reference paper's Section 4 on an analysis "
                     "file: simulate without and with wind, apply the saturation, find the "
                     "critical and loss-of-control wind factors, the required slew rate and "
-                    "the design point. Writes CSV time series and SVG plots. Exit 0: done; "
+                    "the design point; then step 7, the frozen-time stability margins and the "
+                    "actuator bandwidth they need. Writes CSV time series and SVG plots. "
+                    "analyze reports, it does not judge: exit 0 when the steps were computed, "
+                    "even if step 7 prints 'criteria NOT met' (use 'reqtool verify' to gate); "
                     "2: bad input or a numerical failure.")
     parser.add_argument("path", metavar="ANALYSIS", help="analysis file, e.g. analyses/vls1.yaml")
     parser.add_argument("--format", choices=FORMATS, default="text",

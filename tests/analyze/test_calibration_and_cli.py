@@ -12,6 +12,7 @@ import pytest
 
 from reqtool.analyze import load_analysis, run_analysis
 from tests.analyze.helpers import VLS1, vls1_data, write_variant
+from tests.conftest import ROOT
 
 # Published outcome (Wekerle et al., Section 4) and the tolerance this dataset is held to.
 TARGETS = {
@@ -65,6 +66,23 @@ def test_text_table(cli: Any, tmp_path: Path) -> None:
     assert status == 0
     assert "design point D_P" in text and " Hz" in text and "°/s" in text
     assert "nan" not in text.lower()
+    # analyze reports, verify gates: exit 0 although step 7's criteria are not met, and
+    # docs/analysis.md's example block is what this prints, step 7 included
+    assert "criteria NOT met" in text
+    page = (ROOT / "docs" / "analysis.md").read_text(encoding="utf-8")
+    block = page[page.index("```\n  1   ") + 4:]
+    rows = block[:block.index("```")].splitlines()
+    assert any(row.startswith("  7   ") for row in rows)
+    printed = [line for line in text.splitlines() if line[:1] == " " and line[2:3].isdigit()]
+    assert rows == printed
+
+
+def test_help_says_analyze_exits_0_when_criteria_fail(cli: Any) -> None:
+    status, text, _ = cli("analyze", "--help")
+    assert status == 0
+    flat = " ".join(text.split())
+    assert "exit 0 when the steps were computed, even if step 7 prints 'criteria NOT met'" \
+        in flat and "reqtool verify" in flat
 
 
 def test_fingerprint_covers_the_wind_file(tmp_path: Path) -> None:
