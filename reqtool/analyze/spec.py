@@ -162,9 +162,13 @@ class Actuator(_Strict):
     @model_validator(mode="after")
     def _dynamics(self) -> Actuator:
         if self.model != "ideal" and self.bandwidth is None:
-            raise PydanticCustomError("missing", f"a {self.model} actuator needs 'bandwidth'")
+            raise PydanticCustomError(
+                "invalid_value", f"a {self.model} actuator needs 'bandwidth', e.g. 'bandwidth: "
+                "10 Hz' (or model: ideal)")
         if self.model == "second_order" and self.damping is None:
-            raise PydanticCustomError("missing", "a second_order actuator needs 'damping'")
+            raise PydanticCustomError(
+                "invalid_value", "a second_order actuator needs 'damping', e.g. 'damping: 0.7' "
+                "(or model: first_order)")
         return self
 
 

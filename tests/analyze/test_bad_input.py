@@ -143,3 +143,19 @@ def test_search_range_error_shows_both_values(cli: Any, tmp_path: Path) -> None:
     message, _ = located_error(cli, path, tmp_path)
     assert (f"max {search['max']:g} is not greater than min {search['min']:g}; give a 'max' "
             f"above {search['min']:g}") in message, message
+
+
+@pytest.mark.parametrize(("actuator", "expected"), [
+    ({"model": "first_order"}, "a first_order actuator needs 'bandwidth', e.g. 'bandwidth: "
+                               "10 Hz' (or model: ideal)"),
+    ({"model": "second_order", "bandwidth": "10 Hz"},
+     "a second_order actuator needs 'damping', e.g. 'damping: 0.7' (or model: first_order)"),
+])
+def test_actuator_model_without_its_parameters(cli: Any, tmp_path: Path,
+                                               actuator: dict[str, str], expected: str) -> None:
+    data = vls1_data()
+    data["actuator"].update(actuator)
+    path = write_variant(tmp_path, data)
+    message, line = located_error(cli, path, tmp_path)
+    assert expected in message, message
+    assert line == line_of(path, "actuator:")
