@@ -81,8 +81,23 @@ BAD = {
     "negative mode frequency": ("bending.1.frequency", "-8 Hz", "bending.1.frequency",
                                 "frequency: -8 Hz"),
     "notch wider than its frequency": ("controller.filters.0.notch.width", "4 Hz",
-                                       "the width must be positive and smaller than the notch "
-                                       "frequency", "width: 4 Hz"),
+                                       "width 4 Hz at the notch frequency 3 Hz: the width must "
+                                       "be positive and below the frequency 3 Hz, e.g. '1 Hz'",
+                                       "width: 4 Hz"),
+    "notch width in rad/s": ("controller.filters.0.notch.width", "30 rad/s",
+                             "below the frequency 3 Hz, e.g. '1 Hz'", "width: 30 rad/s"),
+    "negative notch depth": ("controller.filters.0.notch.depth", "-30 dB",
+                             "depth -30 dB: the depth is the attenuation at the centre, a "
+                             "positive number of dB, e.g. '30 dB'", "depth: -30 dB"),
+    "zero notch depth": ("controller.filters.0.notch.depth", "0 dB", "e.g. '20 dB'",
+                         "depth: 0 dB"),
+    "zero low-pass frequency": ("controller.filters.1", {"lowpass": {"frequency": "0 Hz",
+                                                                      "damping": 0.7}},
+                                "the low-pass frequency must be greater than zero (got 0 Hz); "
+                                "give the corner frequency, e.g. '6 Hz'", "frequency: 0 Hz"),
+    "frozen times out of order": ("stability.times", ["25 s", "10 s"],
+                                  "frozen times must be strictly increasing (10 s follows "
+                                  "25 s)", None),
     "non-proper transfer function": ("controller.filters.1",
                                      {"transfer_function": {"num": [1, 2, 3], "den": [1, 20]}},
                                      "not proper", "num:"),
@@ -95,6 +110,10 @@ BAD = {
     "unknown criterion": ("stability.criteria.gain", "6 dB", "unknown field", None),
     "bandwidth search brackets nothing": ("stability.bandwidth_search.min", "10 Hz",
                                           "brackets nothing", "min: 10 Hz"),
+    "bandwidth search max below min": ("stability.bandwidth_search",
+                                       {"min": "2 Hz", "max": "1 Hz"},
+                                       "max 1 Hz must be above min 2 Hz by at least 5 %, "
+                                       "e.g. '20 Hz'", "max: 1 Hz"),
 }
 
 
@@ -136,3 +155,32 @@ def test_delay_that_destabilises_is_located(cli: Cli, tmp_path: Path) -> None:
                          str(tmp_path / "out"))
     assert status == 2 and "Traceback" not in err
     assert "stability: the closed loop" in err and "unstable at t =" in err
+
+
+def _svg_texts(svg: str) -> list[str]:
+    return re.findall(r"<!-- (.*?) -->", svg)
+
+
+def test_bode_titles_state_the_margins_the_text_and_json_state(cli: Cli, tmp_path: Path) -> None:
+    path = write_variant(tmp_path, vls1_data())
+    out_dir = tmp_path / "out"
+    status, out, err = cli("analyze", str(path), "--stability-only", "--format", "json",
+                           "--out", str(out_dir))
+    assert status == 0, err
+    points = json.loads(out)["stability"]["points"]
+    status, text, err = cli("analyze", str(path), "--stability-only", "--no-plots")
+    assert status == 0, err
+    for point in points:
+        low, high = point["gain_margin_low_db"], point["gain_margin_high_db"]
+        assert low > 0  # positive dB when stable, as the JSON pins it
+        expected = f"{low:.3g} dB down / " + ("∞" if high is None else f"{high:.3g} dB") + " up"
+        svg = (out_dir / f"variant_bode_t{point['time_s']:g}.svg").read_text(encoding="utf-8")
+        texts = _svg_texts(svg)
+        assert any(t.startswith(f"GM {expected}") for t in texts), texts
+        assert not any("GM −" in t or "GM -" in t for t in texts)
+        assert f"t = {point['time_s']:g} s: gain margin {expected}" in text
+        # the bending labels sit in the legend (one column, never on top of each other)
+        legend = svg[svg.index('<g id="legend_1">'):]
+        for mode in point["bending"]:
+            label = f"mode {mode['frequency_hz']:.3g} Hz: GM {mode['gain_margin_db']:.3g} dB"
+            assert label in _svg_texts(legend), label
