@@ -115,7 +115,7 @@ def main() -> None:
     factors = np.linspace(0.0, 4.0, runs)
     limits = np.full(runs, model.beta_max)
     free = np.full(runs, math.inf)
-    from reqtool.analyze import campaign_kernel as ck
+    from reqtool.campaign import kernel as ck
 
     samples = ck.Samples(
         grid=model.grid, winds=np.ascontiguousarray(model.grid[:, pl.WIND]).reshape(1, -1),

@@ -50,7 +50,7 @@ def _variant(folder: Path, end_s: float | None, rate_limit: str | None = None) -
 def _python_control_seconds_per_flight(plan: object, flights: int) -> float:
     """python-control on the first ``flights`` sampled runs (each its own model and wind)."""
     from benchmarks.bench_analyze import control_response  # the same loop, python-control
-    from reqtool.analyze.campaign import CampaignPlan, case_model
+    from reqtool.campaign.runner import CampaignPlan, case_model
 
     assert isinstance(plan, CampaignPlan)
     models = [case_model(plan, index)[:2] for index in range(flights)]
@@ -68,7 +68,7 @@ def main() -> int:
     parser.add_argument("--control-runs", type=int, default=5)
     parser.add_argument("--repeat", type=int, default=3)
     args = parser.parse_args()
-    from reqtool.analyze.campaign import campaign_plan, evaluate_chunk, run_campaign
+    from reqtool.campaign.runner import campaign_plan, evaluate_chunk, run_campaign
 
     cases = (("vls1.yaml as the file flies, 10-55 s", None, None, 500),
              ("with rate_limit 1.5 deg/s", None, "1.5 deg/s", 50),

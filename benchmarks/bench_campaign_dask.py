@@ -25,8 +25,8 @@ def main() -> None:
     args = parser.parse_args()
     from dask.distributed import LocalCluster
 
-    from reqtool.analyze.campaign import campaign_plan, run_campaign
-    from reqtool.analyze.campaign_output import json_text
+    from reqtool.campaign.output import json_text
+    from reqtool.campaign.runner import campaign_plan, run_campaign
 
     plan = campaign_plan(ROOT / "analyses" / "vls1.yaml", display="analyses/vls1.yaml")
     run_campaign(plan, 200)  # JIT load here

@@ -10,7 +10,8 @@ Each generated part of a page sits between a start and an end marker::
 * ``reqtool:format-reference`` is the format reference, rendered from the pydantic models of
   ``reqtool.load.model`` (fields, types, canonical units, descriptions).
 * ``reqtool:analysis-reference`` is the analysis file reference, rendered from the pydantic
-  models of ``reqtool.analyze.spec`` and ``reqtool.analyze.dispersion_spec``.
+  models of ``reqtool.analyze.spec`` and the ``wind_spec``, ``stability_spec`` and
+  ``dispersion_spec`` models it holds.
 * ``reqtool:readme-section NAME`` is the section ``## NAME`` of ``README.md``.
 * ``reqtool:rule-reference`` is the rule reference: every rule of ``reqtool.check.rules.RULES``
   with its documentation, its example document from ``docs/examples/rules/<rule>.yaml`` and

@@ -40,13 +40,12 @@ numbered in order (the file's, then ``profiles[0]``, ...). The gust and the wind
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Literal
+from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, StrictStr, model_validator
 from pydantic_core import PydanticCustomError
 
-if TYPE_CHECKING:  # spec.py imports this module; it resolves the name (model_rebuild)
-    from reqtool.analyze.spec import WindProfileSpec
+from reqtool.analyze.wind_spec import WindProfileSpec
 
 Spread = StrictStr | float
 

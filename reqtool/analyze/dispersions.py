@@ -1,20 +1,10 @@
-"""Dispersions as numbers: checked spreads in SI, the correlation factor, reproducible samples.
+"""Dispersions as numbers: checked spreads in SI, the correlation factor, the wind profiles.
 
 ``check_dispersions`` turns every defect of the ``dispersions:`` section into one positioned
-``SourceError``; ``dispersion_plan`` gives the ``Parameter`` list the campaign samples.
-
-Sampling is counter-based so that run *i* always gets the same inputs, whatever the chunk
-or worker that draws it: a Philox generator keyed by ``SeedSequence(seed)`` is advanced to
-run *i*'s own block of counters (one block of four 64-bit words per four inputs), the words
-become uniforms in (0, 1), then standard normals by the inverse normal CDF, then correlated
-normals z = L·n with L·Lᵀ = C. A normal input takes δ = σ·z; a uniform input takes
-δ = h·(2Φ(z) - 1) (Gaussian copula).
-
-The wind profile a run flies (``dispersions.wind.profiles``) is drawn from a second Philox
-stream of the same seed (``PROFILE_STREAM``), one counter per run: a uniform u of run i's
-counter picks candidate k where the cumulative weights first exceed u·Σw. It is independent
-of every other input, and adding or removing profiles leaves the other inputs' samples as
-they were.
+``SourceError`` (called when an analysis file is loaded); ``dispersion_plan`` gives the
+``Parameter`` list and correlation factor the campaign samples, and ``profile_candidates``
+the wind profiles it draws from. The counter-based sampling itself is the campaign stage's
+(``reqtool/campaign/sampling.py``).
 """
 
 from __future__ import annotations
@@ -26,7 +16,8 @@ import numpy as np
 import numpy.typing as npt
 
 from reqtool.analyze.dispersion_spec import Dispersion
-from reqtool.analyze.spec import AnalysisSpec, WindProfileSpec, dotted
+from reqtool.analyze.spec import AnalysisSpec, dotted
+from reqtool.analyze.wind_spec import WindProfileSpec
 from reqtool.load.diagnostics import SourceError
 from reqtool.load.quantities import (
     ACCELERATION,
@@ -47,9 +38,6 @@ from reqtool.load.yaml_reader import LoadedYaml
 from reqtool.physics import pitch_loop as pl
 
 FloatArray = npt.NDArray[np.float64]
-IntArray = npt.NDArray[np.int64]
-
-PROFILE_STREAM = 1  # SeedSequence spawn key of the wind-profile draw's own Philox stream
 
 # What each dispersible input is: its unit kinds (None: dimensionless) and, for table
 # inputs, the kernel grid column it scales.
@@ -256,7 +244,7 @@ def _correlation_factor(parameters: list[Parameter], names: list[str],
 
 def check_dispersions(spec: AnalysisSpec, loaded: LoadedYaml) -> None:
     """Validate the ``dispersions:`` section (called by ``load_analysis``). A CSV profile's file
-    is read, and checked, when a campaign is planned (``campaign.campaign_plan``)."""
+    is read, and checked, when a campaign is planned (``reqtool.campaign.runner.campaign_plan``)."""
     profile_candidates(spec, loaded)
     dispersion_plan(spec, loaded)
 
@@ -326,78 +314,3 @@ def profile_candidates(spec: AnalysisSpec, loaded: LoadedYaml) -> list[ProfileCa
                     "drawn; give at least one a positive weight")
     return [ProfileCandidate(name, path, profile, weight / total)
             for (name, path, profile), weight in zip(found, weights, strict=True)]
-
-
-def sample_profiles(seed: int, probabilities: FloatArray, start: int, stop: int) -> IntArray:
-    """The candidate profile index of runs [start, stop): run i's comes from counter i of
-    the seed's own profile stream, the same whatever ``start``; candidate k is drawn with
-    probability ``probabilities[k]`` (one of zero is never drawn)."""
-    generator = np.random.Philox(key=philox_key(seed, PROFILE_STREAM))
-    generator.advance(start)  # one counter (four words) per run; the first word is used
-    raw = generator.random_raw((stop - start) * 4).reshape(stop - start, 4)[:, 0]
-    uniform = ((raw >> np.uint64(11)).astype(np.float64) + 0.5) * 2.0**-53
-    weights = np.asarray(probabilities, dtype=np.float64)
-    cumulative = np.cumsum(weights)
-    index = np.searchsorted(cumulative, uniform * cumulative[-1], side="right")
-    last = int(np.flatnonzero(weights > 0)[-1])  # u·Σw rounded up to Σw: the last drawable
-    return np.asarray(np.minimum(index, last), dtype=np.int64)
-
-
-def philox_key(seed: int, stream: int = 0) -> npt.NDArray[np.uint64]:
-    """The Philox key of ``seed``'s stream 0 (the dispersed inputs) or of another stream
-    (``PROFILE_STREAM``): independent streams of one seed."""
-    sequence = (np.random.SeedSequence(seed) if stream == 0
-                else np.random.SeedSequence(seed, spawn_key=(stream,)))
-    return np.asarray(sequence.generate_state(2, np.uint64), dtype=np.uint64)
-
-
-def standard_normals(seed: int, start: int, stop: int, count: int) -> FloatArray:
-    """Independent N(0, 1) draws, (stop - start, count): row i is run start + i's, the same
-    whatever ``start`` (counter-based Philox keyed by the seed)."""
-    from scipy.special import ndtri
-
-    block = max(1, math.ceil(count / 4))  # Philox counters per run (four words each)
-    generator = np.random.Philox(key=philox_key(seed))
-    generator.advance(start * block)
-    raw = generator.random_raw((stop - start) * block * 4).reshape(stop - start, block * 4)
-    uniform = ((raw[:, :count] >> np.uint64(11)).astype(np.float64) + 0.5) * 2.0**-53
-    return np.asarray(ndtri(uniform), dtype=np.float64)
-
-
-def sample_deltas(parameters: list[Parameter], factor: FloatArray, seed: int, start: int,
-                  stop: int) -> FloatArray:
-    """δ of every parameter for runs [start, stop): (stop - start, len(parameters))."""
-    from scipy.special import ndtr
-
-    z = standard_normals(seed, start, stop, len(parameters)) @ factor.T
-    deltas = np.empty_like(z)
-    for j, parameter in enumerate(parameters):
-        if parameter.distribution == "normal":
-            deltas[:, j] = parameter.spread * z[:, j]
-        else:
-            deltas[:, j] = parameter.spread * (2.0 * ndtr(z[:, j]) - 1.0)
-    return deltas
-
-
-def sampled_values(parameters: list[Parameter], deltas: FloatArray) -> dict[str, FloatArray]:
-    """What a user reads for each run: the table factor (×) or offset, or the scalar's value.
-    Keys: ``name`` plus ``' ×'`` (relative table), ``' +'`` (absolute table) or nothing."""
-    shown: dict[str, FloatArray] = {}
-    for j, p in enumerate(parameters):
-        if p.column is not None:
-            shown[p.name + (" ×" if p.relative else " +")] = (
-                1.0 + deltas[:, j] if p.relative else deltas[:, j])
-        else:
-            shown[p.name] = apply_scalar(p, deltas[:, j])
-    return shown
-
-
-_FLOORS = {"actuator.beta_max": 1e-9, "actuator.bandwidth": 1e-9, "actuator.damping": 0.0,
-           "actuator.delay": 0.0, "actuator.rate_limit": 1e-9, "wind.factor": 0.0}
-
-
-def apply_scalar(parameter: Parameter, delta: FloatArray) -> FloatArray:
-    """A scalar input's sampled values, floored at its physical bound (a negative delay,
-    wind factor or β_max is clipped, not flown)."""
-    value = parameter.nominal * (1.0 + delta) if parameter.relative else parameter.nominal + delta
-    return np.asarray(np.maximum(value, _FLOORS[parameter.name]), dtype=np.float64)

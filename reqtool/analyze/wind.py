@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import numpy.typing as npt
 
-from reqtool.analyze.spec import Gust, SyntheticWind, WindCsv, WindProfileSpec
+from reqtool.analyze.wind_spec import Gust, SyntheticWind, WindCsv, WindProfileSpec
 from reqtool.load.diagnostics import Position, SourceError
 from reqtool.load.quantities import (
     DURATION,

@@ -49,7 +49,7 @@ def run(args: argparse.Namespace) -> int:
     shown: dict[str, float] = {}
     units: dict[str, str] = {}
     if args.case is not None:
-        from reqtool.analyze.campaign import input_units, run_case
+        from reqtool.campaign.runner import input_units, run_case
 
         if args.case < 0:
             raise SourceError(args.path, "--case must be a run index >= 0")

@@ -63,8 +63,8 @@ class _ProgressLine:
 
 
 def run(args: argparse.Namespace) -> int:
-    from reqtool.analyze.campaign import DEFAULT_CHUNK, CampaignError, campaign_plan, run_campaign
-    from reqtool.analyze.campaign_output import json_text, text_report
+    from reqtool.campaign.output import json_text, text_report
+    from reqtool.campaign.runner import DEFAULT_CHUNK, CampaignError, campaign_plan, run_campaign
     from reqtool.cli.main import UsageError
 
     if args.runs is not None and args.runs < 1:

@@ -241,7 +241,7 @@ def record_analysis(path: Path, result: Any, plots: dict[str, str] | None = None
     """Store the result of ``reqtool analyze`` in its project's cache, as ``reqtool verify``
     would have computed it, so that a verify after an analyze runs nothing. Returns the
     cache file, or None when the analysis file is outside the project."""
-    from reqtool.analyze.campaign_output import finite_json
+    from reqtool.campaign.output import finite_json
 
     found = project_cache(path)
     if found is None:

@@ -131,7 +131,7 @@ class ArtifactStore:
             self.reused += 1
             return record
         from reqtool.analyze import load_analysis, run_analysis
-        from reqtool.analyze.campaign_output import finite_json
+        from reqtool.campaign.output import finite_json
 
         analysis = load_analysis(path, key)
         inputs = self.cache.six_step_inputs(path, key, analysis)
@@ -167,7 +167,7 @@ class ArtifactStore:
         return record
 
     def _run_campaign(self, path: Path, key: str, inputs: dict[str, str]) -> CampaignRecord:
-        from reqtool.analyze.campaign import CampaignError, campaign_plan, run_campaign
+        from reqtool.campaign.runner import CampaignError, campaign_plan, run_campaign
 
         plan = campaign_plan(path, display=key)
         try:

@@ -88,7 +88,7 @@ class CampaignRecord:
 
 
 def campaign_record(key: str, seed: int, result: Any, inputs: dict[str, str]) -> CampaignRecord:
-    """The record of a finished campaign ``result`` (of ``reqtool.analyze.campaign``)."""
+    """The record of a finished campaign ``result`` (of ``reqtool.campaign.runner``)."""
     return CampaignRecord(key, result.done, seed, flatten(result.summary()),
                           distributions(result), inputs=dict(inputs))
 
@@ -122,7 +122,7 @@ def distributions(result: Any, bins: int = 40, points: int = 200) -> list[Distri
     fine log-histogram sketches (no run is kept)."""
     import numpy as np
 
-    from reqtool.analyze.campaign_stats import BINS_PER_DECADE, LOW, METRICS
+    from reqtool.campaign.stats import BINS_PER_DECADE, LOW, METRICS
 
     out = []
     for metric, sketch in result.stats.sketches.items():

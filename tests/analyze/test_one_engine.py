@@ -20,10 +20,10 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from reqtool.analyze import campaign_kernel as ck
 from reqtool.analyze import load_analysis, run_analysis
-from reqtool.analyze.campaign import campaign_plan, evaluate_samples
 from reqtool.analyze.flight import FlightModel
+from reqtool.campaign import kernel as ck
+from reqtool.campaign.runner import campaign_plan, evaluate_samples
 from reqtool.physics import pitch_loop as pl
 from tests.analyze.helpers import vls1_data, write_variant
 

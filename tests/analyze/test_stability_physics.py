@@ -187,8 +187,8 @@ def test_vls1_step7_and_the_flexible_body_in_the_time_domain(tmp_path: Path) -> 
 def test_the_campaign_flies_the_modes_and_filters_like_the_six_steps(tmp_path: Path) -> None:
     """flexible_body on: a zero-dispersion campaign (same integrator, superposition) and the
     six steps agree on the critical factor and ω_SR, and both differ from the rigid loop."""
-    from reqtool.analyze import campaign_kernel as ck
-    from reqtool.analyze.campaign import campaign_plan, evaluate_samples
+    from reqtool.campaign import kernel as ck
+    from reqtool.campaign.runner import campaign_plan, evaluate_samples
 
     data = vls1_data()
     data["simulation"]["flexible_body"] = True

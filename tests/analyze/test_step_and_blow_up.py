@@ -11,8 +11,8 @@ from typing import Any
 import numpy as np
 
 from reqtool.analyze import run_analysis
-from reqtool.analyze.campaign import campaign_plan, run_campaign
-from reqtool.analyze.campaign_output import json_text
+from reqtool.campaign.output import json_text
+from reqtool.campaign.runner import campaign_plan, run_campaign
 from tests.analyze.helpers import vls1_data, write_variant
 
 FAST = {"model": "second_order", "beta_max": "3 deg", "bandwidth": "50 Hz", "damping": 0.7}

@@ -30,7 +30,7 @@ def campaign_file(tmp_path: Path, dispersions: dict[str, Any] | None = None,
 
 def die_once(marker: str, plan: Any, index: int, start: int, stop: int) -> Any:
     """A chunk function whose worker process dies the first time it meets chunk 1."""
-    from reqtool.analyze.campaign import evaluate_chunk
+    from reqtool.campaign.runner import evaluate_chunk
 
     if index == 1 and os.path.exists(marker):
         os.unlink(marker)

@@ -46,7 +46,7 @@ def test_bad_usage(cli: Any, tmp_path: Path, flags: tuple[str, str]) -> None:
 
 def test_ctrl_c_keeps_the_partial_statistics(cli: Any, tmp_path: Path,
                                              monkeypatch: pytest.MonkeyPatch) -> None:
-    from reqtool.analyze import campaign
+    from reqtool.campaign import runner as campaign
 
     real = campaign.evaluate_chunk
 

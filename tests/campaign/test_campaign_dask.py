@@ -13,8 +13,8 @@ from typing import Any
 
 import pytest
 
-from reqtool.analyze.campaign import campaign_plan, run_campaign
-from reqtool.analyze.campaign_output import json_text
+from reqtool.campaign.output import json_text
+from reqtool.campaign.runner import campaign_plan, run_campaign
 from tests.campaign.helpers import campaign_file, die_once
 
 distributed = pytest.importorskip(
@@ -115,7 +115,7 @@ def test_a_worker_that_dies_mid_campaign(tmp_path: Path) -> None:
     local = json_text(run_campaign(plan, 90, 30), include_timing=False)
     marker = tmp_path / "die-once"
     marker.write_text("x")
-    from reqtool.analyze.campaign_dask import run_on_dask
+    from reqtool.campaign.dask_runner import run_on_dask
 
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=":0") as cluster:

@@ -11,17 +11,17 @@ import numpy as np
 import pytest
 from scipy.stats import norm
 
-from reqtool.analyze import campaign_kernel as ck
 from reqtool.analyze import load_analysis
-from reqtool.analyze.campaign import (
+from reqtool.campaign import kernel as ck
+from reqtool.campaign.output import json_text
+from reqtool.campaign.runner import (
     campaign_plan,
     case_model,
     evaluate_samples,
     run_campaign,
     run_case,
 )
-from reqtool.analyze.campaign_output import json_text
-from reqtool.analyze.dispersions import standard_normals
+from reqtool.campaign.sampling import standard_normals
 from tests.campaign.helpers import campaign_file
 
 DEG = math.pi / 180
@@ -45,7 +45,7 @@ def test_same_seed_same_results_whatever_the_chunk_size(tmp_path: Path) -> None:
 
 
 def test_correlation_is_applied(tmp_path: Path) -> None:
-    from reqtool.analyze.dispersions import sample_deltas
+    from reqtool.campaign.sampling import sample_deltas
 
     plan = campaign_plan(campaign_file(tmp_path))
 

@@ -8,7 +8,7 @@ import random
 import numpy as np
 import pytest
 
-from reqtool.analyze.campaign_stats import (
+from reqtool.campaign.stats import (
     RELATIVE_BIN_ERROR,
     WORST,
     CampaignStats,

@@ -144,7 +144,7 @@ def test_rate_limit_is_dispersible_and_the_case_keeps_units(cli: Any, tmp_path: 
     campaign's description print every figure with its unit."""
     import numpy as np
 
-    from reqtool.analyze.campaign import campaign_plan, sample_inputs
+    from reqtool.campaign.runner import campaign_plan, sample_inputs
     from tests.analyze.helpers import vls1_data, write_variant
 
     data = vls1_data()

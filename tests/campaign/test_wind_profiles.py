@@ -14,8 +14,9 @@ from typing import Any
 import numpy as np
 import pytest
 
-from reqtool.analyze import campaign_kernel as ck
-from reqtool.analyze.campaign import (
+from reqtool.campaign import kernel as ck
+from reqtool.campaign.output import json_text, text_report
+from reqtool.campaign.runner import (
     PROFILE_INPUT,
     CampaignPlan,
     campaign_plan,
@@ -25,9 +26,8 @@ from reqtool.analyze.campaign import (
     run_case,
     sample_inputs,
 )
-from reqtool.analyze.campaign_output import json_text, text_report
-from reqtool.analyze.campaign_stats import Sketch, level_name
-from reqtool.analyze.dispersions import sample_profiles, standard_normals
+from reqtool.campaign.sampling import sample_profiles, standard_normals
+from reqtool.campaign.stats import Sketch, level_name
 from reqtool.physics import loop_integrator as li
 from reqtool.physics import pitch_loop as pl
 from tests.analyze.helpers import vls1_data, write_variant

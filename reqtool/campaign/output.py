@@ -6,7 +6,7 @@ import json
 import math
 from typing import Any
 
-from reqtool.analyze.campaign import PROFILE_INPUT, CampaignResult
+from reqtool.campaign.runner import PROFILE_INPUT, CampaignResult
 from reqtool.load.quantities import format_number
 
 # Metric -> (label, unit, percentile levels shown: the tail that matters).

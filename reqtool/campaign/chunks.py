@@ -1,9 +1,9 @@
 """The campaign's plan and chunks: what a chunk needs, and a chunk from inputs to statistics.
 
 ``CampaignPlan`` (picklable, shipped once to every Dask worker), the sampled inputs of runs
-[start, stop), their evaluation by the kernel (``campaign_kernel``) and the chunk's
-``CampaignStats``. Both the local runner (``campaign.run_campaign``) and the Dask one
-(``campaign_dask``) build on this module, which imports neither of them: no import cycle.
+[start, stop), their evaluation by the kernel (``kernel``) and the chunk's
+``CampaignStats``. Both the local runner (``runner.run_campaign``) and the Dask one
+(``dask_runner``) build on this module, which imports neither of them: no import cycle.
 """
 
 from __future__ import annotations
@@ -18,17 +18,12 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from reqtool.analyze import campaign_kernel as ck
-from reqtool.analyze.campaign_stats import CampaignStats
-from reqtool.analyze.dispersions import (
-    Parameter,
-    apply_scalar,
-    sample_deltas,
-    sample_profiles,
-    sampled_values,
-)
+from reqtool.analyze.dispersions import Parameter
 from reqtool.analyze.flight import FlightModel
 from reqtool.analyze.wind import WindProfile
+from reqtool.campaign import kernel as ck
+from reqtool.campaign.sampling import apply_scalar, sample_deltas, sample_profiles, sampled_values
+from reqtool.campaign.stats import CampaignStats
 from reqtool.physics import pitch_loop as pl
 
 FloatArray = npt.NDArray[np.float64]
@@ -130,7 +125,7 @@ def sample_inputs(plan: CampaignPlan, start: int, stop: int) -> SampleInputs:
 
 def evaluate_samples(plan: CampaignPlan, start: int, stop: int,
                      ) -> tuple[FloatArray, SampleInputs]:
-    """Raw kernel results (stop - start, campaign_kernel.N_RESULTS), SI/rad."""
+    """Raw kernel results (stop - start, kernel.N_RESULTS), SI/rad."""
     model = plan.model
     inputs = sample_inputs(plan, start, stop)
     samples = ck.Samples(

@@ -17,7 +17,7 @@ import threading
 from collections.abc import Callable
 from typing import Any
 
-from reqtool.analyze.campaign_chunks import (
+from reqtool.campaign.chunks import (
     CampaignError,
     CampaignPlan,
     CampaignResult,
@@ -26,7 +26,7 @@ from reqtool.analyze.campaign_chunks import (
     chunks,
     evaluate_chunk,
 )
-from reqtool.analyze.campaign_stats import CampaignStats
+from reqtool.campaign.stats import CampaignStats
 
 CONNECT_TIMEOUT = 5.0
 HANDSHAKE_GRACE = 2.0  # on top of the connect timeout: the whole attempt stays under 10 s

@@ -2,18 +2,18 @@
 
 Python API::
 
-    from reqtool.analyze.campaign import campaign_plan, run_campaign
+    from reqtool.campaign.runner import campaign_plan, run_campaign
     plan = campaign_plan("analyses/vls1.yaml", seed=1)
     result = run_campaign(plan, runs=10_000)
     result.stats.summary()["metrics"]["required_slew_rate_deg_s"]["percentiles"]["p99_7"]
 
 A campaign is cut into chunks of consecutive run indices. A chunk is a pure function of
-(plan, start, stop): run i's inputs come from (seed, i) alone (``dispersions.py``), the
-kernel evaluates the chunk on all cores (``campaign_kernel.py``) and the chunk returns its
-``CampaignStats``, which merge exactly in any order (``campaign_stats.py``). So the same
+(plan, start, stop): run i's inputs come from (seed, i) alone (``sampling.py``), the
+kernel evaluates the chunk on all cores (``kernel.py``) and the chunk returns its
+``CampaignStats``, which merge exactly in any order (``stats.py``). So the same
 seed gives the same statistics whatever the chunk size, the worker count, the retries or
 the order chunks finish in; locally the chunks run one after the other (each one parallel
-inside), on Dask (``campaign_dask.py``) as one task each.
+inside), on Dask (``dask_runner.py``) as one task each.
 
 Alternative wind profiles (``dispersions.wind.profiles``) are interpolated once, when the
 campaign is planned, at the trajectory's altitude on the grid's half steps: ``winds``, one
@@ -34,7 +34,16 @@ import numpy as np
 import numpy.typing as npt
 
 from reqtool.analyze import AnalysisResult, load_analysis
-from reqtool.analyze.campaign_chunks import (  # re-exported: the campaign's public API
+from reqtool.analyze.dispersions import (
+    ProfileCandidate,
+    dispersion_plan,
+    profile_candidates,
+)
+from reqtool.analyze.flight import FlightModel
+from reqtool.analyze.six_steps import run_six_steps
+from reqtool.analyze.spec import AnalysisSpec
+from reqtool.analyze.wind import Locate, WindProfile, build_wind
+from reqtool.campaign.chunks import (  # re-exported: the campaign's public API
     DEFAULT_CHUNK,
     PROFILE_INPUT,
     CampaignError,
@@ -48,16 +57,7 @@ from reqtool.analyze.campaign_chunks import (  # re-exported: the campaign's pub
     evaluate_samples,
     sample_inputs,
 )
-from reqtool.analyze.campaign_stats import CampaignStats
-from reqtool.analyze.dispersions import (
-    ProfileCandidate,
-    dispersion_plan,
-    profile_candidates,
-)
-from reqtool.analyze.flight import FlightModel
-from reqtool.analyze.six_steps import run_six_steps
-from reqtool.analyze.spec import AnalysisSpec
-from reqtool.analyze.wind import Locate, WindProfile, build_wind
+from reqtool.campaign.stats import CampaignStats
 from reqtool.load.diagnostics import Position
 from reqtool.load.yaml_reader import LoadedYaml
 from reqtool.physics import pitch_loop as pl
@@ -145,7 +145,7 @@ def run_campaign(plan: CampaignPlan, runs: int | None = None, chunk: int = DEFAU
     total = plan.default_runs if runs is None else runs
     begin = time.perf_counter()
     if scheduler is not None:
-        from reqtool.analyze.campaign_dask import run_on_dask
+        from reqtool.campaign.dask_runner import run_on_dask
 
         result = run_on_dask(plan, total, chunk, scheduler, progress=progress)
     else:
