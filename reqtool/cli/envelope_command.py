@@ -18,6 +18,10 @@ def register(subparsers: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from reqtool.cli.foreign_paths import refuse_foreign
+
+    refuse_foreign(args.paths, "envelope")
+
     from reqtool.atomic_write import write_atomic
     from reqtool.check.runner import check_paths
     from reqtool.report.envelope_plot import envelope_svg

@@ -27,6 +27,10 @@ def register(subparsers: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from reqtool.cli.foreign_paths import refuse_foreign
+
+    refuse_foreign(args.paths, "export")
+
     from reqtool.atomic_write import write_atomic
     from reqtool.exchange.exporting import collect_documents
     from reqtool.exchange.reqif_export import render_reqif, render_reqifz

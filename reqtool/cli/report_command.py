@@ -23,6 +23,10 @@ def register(subparsers: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from reqtool.cli.foreign_paths import refuse_foreign
+
+    refuse_foreign(args.paths, "report")
+
     from pathlib import Path
 
     from reqtool.report.writer import write_reports

@@ -1,0 +1,73 @@
+"""Word, ReqIF and Excel files given to commands other than ``check`` and ``import``; the
+import summary's counts; where Excel findings point; typed columns without a Kind column."""
+
+from __future__ import annotations
+
+import shutil
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+docx = pytest.importorskip("docx")
+openpyxl = pytest.importorskip("openpyxl")
+
+Cli = Callable[..., tuple[int, str, str]]
+DATA = Path(__file__).parent / "data"
+ROOT = Path(__file__).parents[2]
+
+
+def _sheet(path: Path, rows: list[list[Any]], title: str = "Reqs") -> Path:
+    workbook = openpyxl.Workbook()
+    sheet = workbook.active
+    sheet.title = title
+    for row in rows:
+        sheet.append(row)
+    workbook.save(path)
+    return path
+
+
+def _foreign_files(folder: Path) -> list[Path]:
+    word = docx.Document()
+    word.add_paragraph("TVC-1: The TVC shall deflect the nozzle up to ±5°.")
+    word.save(folder / "spec.docx")
+    reqif = folder / "doors.reqif"
+    shutil.copy(DATA / "doors_export.reqif", reqif)
+    sheet = _sheet(folder / "sheet.xlsx", [["id", "kind", "text"],
+                                           ["S-1", "text", "The TVC shall move."]])
+    return [folder / "spec.docx", reqif, sheet]
+
+
+@pytest.mark.parametrize("command", ["verify", "report", "envelope", "export"])
+def test_yaml_commands_refuse_word_reqif_and_excel_files(tmp_path: Path, cli: Cli,
+                                                         monkeypatch: pytest.MonkeyPatch,
+                                                         command: str) -> None:
+    monkeypatch.chdir(tmp_path)
+    out_dir = tmp_path / "out"
+    for source in _foreign_files(tmp_path):
+        extra = {"report": ["-o", str(out_dir)], "envelope": ["-o", str(out_dir / "e.svg")],
+                 "export": ["--reqif", "-o", str(out_dir / "x.reqif")]}.get(command, [])
+        status, out, err = cli(command, source.name, *extra)
+        assert status == 2, (command, source, out, err)
+        assert err.count("\n") == 1 and err.startswith(f"{source.name}: "), err
+        assert f"reqtool {command} reads YAML documents" in err
+        assert f"run `reqtool import {source.name}` first" in err
+        assert f"`reqtool check {source.name}` to check it in place" in err
+        assert "UTF-8" not in err and "invalid YAML" not in err
+        assert not out_dir.exists()  # nothing written: no report.html without the file
+
+
+def test_a_folder_holding_word_reqif_and_excel_files_reads_only_its_yaml(
+        tmp_path: Path, cli: Cli, monkeypatch: pytest.MonkeyPatch) -> None:
+    folder = tmp_path / "requirements"
+    folder.mkdir()
+    _foreign_files(folder)
+    shutil.copy(ROOT / "requirements" / "ariane5.yaml", folder / "ariane5.yaml")
+    monkeypatch.chdir(tmp_path)
+    status, _, err = cli("export", "--reqif", "requirements", "-o", "all.reqif")
+    assert status == 0, err
+    assert "UTF-8" not in err and "invalid YAML" not in err
+    assert "of 1 documents to all.reqif" in err  # ariane5.yaml alone
+    exported = (tmp_path / "all.reqif").read_text(encoding="utf-8")
+    assert "A5-TVC-1" in exported and "shall move" not in exported
