@@ -63,8 +63,9 @@ def run(args: argparse.Namespace) -> int:
     for note in plan.notes:
         print(f"note: {note}", file=sys.stderr)
     shown = ", ".join(str(p) for p in plan.documents)
-    print(f"reqtool: imported {plan.requirements} requirements from {args.source} into "
-          f"{shown}", file=sys.stderr)
+    headings = f", {plan.headings} heading{'s' * (plan.headings != 1)}" if plan.headings else ""
+    print(f"reqtool: imported {plan.requirements} requirements{headings} from {args.source} "
+          f"into {shown}", file=sys.stderr)
     result = check_paths([str(p) for p in plan.documents])
     sys.stdout.write(writer("text")(result, colour=False, show_info=False))
     return 0

@@ -40,7 +40,8 @@ class ImportPlan:
 
     outputs: list[tuple[Path, str | bytes]] = field(default_factory=list)
     documents: list[Path] = field(default_factory=list)
-    requirements: int = 0
+    requirements: int = 0  # entries with an id; headings are counted apart
+    headings: int = 0
     notes: list[str] = field(default_factory=list)
 
 
@@ -113,7 +114,10 @@ def plan_import(source: Path, output: Path, field_map: FieldMap, *, force: bool 
         parse_yaml(text, str(target))  # our own output must read back; a bug otherwise
         plan.outputs.append((target, text))
         plan.documents.append(target)
-        plan.requirements += len(doc.data.get("requirements", []))
+        entries = [e for e in doc.data.get("requirements", []) if isinstance(e, dict)]
+        headings = sum(1 for e in entries if "heading" in e)
+        plan.headings += headings
+        plan.requirements += len(entries) - headings
         plan.notes.extend(doc.notes)
     for member, content in attachments.items():
         target = folder / f"{source.stem}.attachments" / member

@@ -10,6 +10,9 @@ from typing import Any
 
 import pytest
 
+from reqtool.check.runner import check_paths
+from reqtool.load.yaml_reader import read_yaml
+
 docx = pytest.importorskip("docx")
 openpyxl = pytest.importorskip("openpyxl")
 
@@ -71,3 +74,20 @@ def test_a_folder_holding_word_reqif_and_excel_files_reads_only_its_yaml(
     assert "of 1 documents to all.reqif" in err  # ariane5.yaml alone
     exported = (tmp_path / "all.reqif").read_text(encoding="utf-8")
     assert "A5-TVC-1" in exported and "shall move" not in exported
+
+
+@pytest.mark.parametrize(("sample", "requirements", "headings"),
+                         [("strictdoc_sample2.reqif", 8, 10), ("doors02_user.reqif", 0, 3)])
+def test_import_counts_requirements_and_headings_apart(tmp_path: Path, cli: Cli, sample: str,
+                                                       requirements: int,
+                                                       headings: int) -> None:
+    source = ROOT / "tests" / "data" / "reqif-samples" / sample
+    status, _, err = cli("import", str(source), "-o", str(tmp_path / "o"))
+    assert status == 0, err
+    summary = next(line for line in err.splitlines() if "reqtool: imported" in line)
+    assert f"imported {requirements} requirements, {headings} headings from" in summary
+    checked = check_paths([str(tmp_path / "o")])  # the same count as check finds
+    assert sum(d.requirements for d in checked.documents) == requirements
+    written = [e for p in (tmp_path / "o").glob("*.yaml")
+               for e in read_yaml(p).data["requirements"]]
+    assert sum(1 for e in written if "heading" in e) == headings
