@@ -90,7 +90,10 @@ class _Placement:
                     finding.where = cell
         offset = finding.data.get("text_offset")  # prose findings say where in the text
         if isinstance(offset, int) and location.where is not None:
-            finding.where = f"{location.where}:{location.text_offset + offset + 1}"
+            name = finding.data.get("text_field", "text")  # an Excel row: the text cell
+            place = location.fields.get(name, location.where) if isinstance(name, str) \
+                else location.where
+            finding.where = f"{place}:{location.text_offset + offset + 1}"
 
 
 def check_sources(paths: Sequence[str | Path], *, config_file: str | Path | None = None,

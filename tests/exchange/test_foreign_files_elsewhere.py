@@ -11,6 +11,7 @@ from typing import Any
 import pytest
 
 from reqtool.check.runner import check_paths
+from reqtool.exchange.source_check import check_sources
 from reqtool.load.yaml_reader import read_yaml
 
 docx = pytest.importorskip("docx")
@@ -91,3 +92,21 @@ def test_import_counts_requirements_and_headings_apart(tmp_path: Path, cli: Cli,
     written = [e for p in (tmp_path / "o").glob("*.yaml")
                for e in read_yaml(p).data["requirements"]]
     assert sum(1 for e in written if "heading" in e) == headings
+
+
+def test_excel_findings_at_a_word_point_at_the_text_cell(tmp_path: Path) -> None:
+    text = "The actuator shall respond fast, if possible."
+    source = _sheet(tmp_path / "s.xlsx", [["id", "text"], ["T-1", "The TVC shall move."],
+                                          ["T-2", text]])
+    result = check_sources([str(source)])
+    where = {f.rule: f.where for f in result.findings if f.requirement == "T-2"}
+    assert where["vague-term"] == f"Reqs!B3:{text.index('fast') + 1}"  # the Text cell
+    assert where["escape-clause"] == f"Reqs!B3:{text.index('if possible') + 1}"
+    location = next(f.location for f in result.findings if f.rule == "vague-term")
+    assert location.endswith("s.xlsx:Reqs!B3:28")
+    bandwidth = "The TVC shall have a bandwidth of 10 Hz."
+    inferred = _sheet(tmp_path / "bw.xlsx", [["id", "text"], ["B-1", bandwidth]])
+    finding = next(f for f in check_sources([str(inferred)]).findings
+                   if f.rule == "bandwidth-without-amplitude")
+    # at "bandwidth" in B2, the text the value was read from (was Reqs!A2:22)
+    assert finding.where == f"Reqs!B2:{bandwidth.index('bandwidth') + 1}"
