@@ -283,6 +283,13 @@ def _finding(error: Any, base: PathKey, loaded: LoadedYaml, req_id: str | None,
         data = {"field": name, "suggestion": close[0]} if close else {"field": name}
         message += f"; did you mean '{close[0]}'?" if close else (
             f"; known fields: {', '.join(fields)}" if fields else "")
+        typed = [k for k, known in _FIELDS_BY_KIND.items() if name in known and k != "text"]
+        if fields == _FIELDS_BY_KIND.get("text") and typed and not close:
+            # a sheet without a Kind column: the value needs the requirement's kind
+            message = (f"'{name}' is a value of a typed requirement, but this one is kind: "
+                       f"text (the kind when none is given), which has no values; add a Kind "
+                       f"column (in YAML: the `kind` field) saying which, e.g. kind: "
+                       f"{' or '.join(typed[:3])}")
     elif kind == "missing" and loc:
         message = f"missing field '{where}'"
     elif kind == "missing":

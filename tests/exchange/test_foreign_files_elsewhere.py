@@ -110,3 +110,27 @@ def test_excel_findings_at_a_word_point_at_the_text_cell(tmp_path: Path) -> None
                    if f.rule == "bandwidth-without-amplitude")
     # at "bandwidth" in B2, the text the value was read from (was Reqs!A2:22)
     assert finding.where == f"Reqs!B2:{bandwidth.index('bandwidth') + 1}"
+
+
+def test_typed_column_without_a_kind_column_asks_for_one_at_the_cell(tmp_path: Path,
+                                                                    cli: Cli) -> None:
+    source = _sheet(tmp_path / "s.xlsx", [
+        ["id", "text", "Max [deg]"],
+        ["V-1", "The vector angle shall not exceed 5 deg.", 5],
+        ["T-1", "The actuator shall be qualified by test.", None]])
+    result = check_sources([str(source)])
+    finding = next(f for f in result.findings if f.requirement == "V-1")
+    assert finding.where == "Reqs!C2"  # the cell of the value, named
+    assert "add a Kind column" in finding.message and "`kind` field" in finding.message
+    assert "kind: vector_angle" in finding.message  # a kind that has a 'max'
+    assert "known fields" not in finding.message
+    assert not any(f.requirement == "T-1" and f.rule == "unknown-field"
+                   for f in result.findings)
+    status, out, _ = cli("check", str(source))
+    assert status == 1 and "s.xlsx:Reqs!C2: error[unknown-field] V-1: 'max'" in out
+    # with the Kind column the value is kept: the row checks clean of field errors
+    fixed = _sheet(tmp_path / "k.xlsx", [["id", "kind", "text", "Max [deg]"],
+                                         ["V-1", "vector_angle", "The angle.", 5]])
+    kept = check_sources([str(fixed)])
+    assert not [f for f in kept.findings if f.rule == "unknown-field"]
+    assert kept.loaded[0].entries[0].requirement.kind == "vector_angle"
