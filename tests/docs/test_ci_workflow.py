@@ -24,6 +24,7 @@ import yaml
 
 from tests.conftest import REQUIREMENTS, ROOT
 from tests.docs.github_sarif_rules import github_problems
+from tests.npm_tools import npm_install
 
 Cli = Callable[..., tuple[int, str, str]]
 WORKFLOW = ROOT / "docs" / "examples" / "github-actions" / "reqtool.yml"
@@ -44,15 +45,7 @@ Lint = Callable[[str], list[dict[str, Any]]]
 
 @pytest.fixture(scope="module")
 def actionlint(tmp_path_factory: pytest.TempPathFactory) -> Lint:
-    npm, node = shutil.which("npm"), shutil.which("node")
-    if npm is None or node is None:
-        pytest.fail("Node.js and npm are needed to run actionlint (Debian: apt-get install "
-                    "nodejs npm)")
-    folder = tmp_path_factory.mktemp("actionlint")
-    installed = subprocess.run(
-        [npm, "install", "--no-save", "--no-audit", "--no-fund", "--prefix", str(folder),
-         ACTIONLINT], capture_output=True, text=True, timeout=300, check=False)
-    assert installed.returncode == 0, installed.stdout + installed.stderr
+    folder, node = npm_install(tmp_path_factory, ACTIONLINT, "run actionlint")
     runner = folder / "run.js"
     runner.write_text(RUNNER, encoding="utf-8")
     package = str(folder / "node_modules" / "actionlint")

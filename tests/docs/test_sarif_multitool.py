@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import json
 import os
-import shutil
 import stat
 import subprocess
 from collections import defaultdict
@@ -25,6 +24,7 @@ import pytest
 
 from tests.conftest import REQUIREMENTS, ROOT
 from tests.docs.test_ci_formats import MUTATIONS, mutated, unreadable_project
+from tests.npm_tools import npm_install
 
 Cli = Callable[..., tuple[int, str, str]]
 MULTITOOL = "@microsoft/sarif-multitool@5.7.0"
@@ -51,15 +51,8 @@ MULTITOOL_SKIPS = {
 
 @pytest.fixture(scope="module")
 def validate(tmp_path_factory: pytest.TempPathFactory) -> Validate:
-    npm, node = shutil.which("npm"), shutil.which("node")
-    if npm is None or node is None:
-        pytest.fail("Node.js and npm are needed to install the SARIF multitool (Debian: "
-                    "apt-get install nodejs npm)")
-    folder = tmp_path_factory.mktemp("sarif-multitool")
-    installed = subprocess.run(
-        [npm, "install", "--no-save", "--no-audit", "--no-fund", "--prefix", str(folder),
-         MULTITOOL], capture_output=True, text=True, timeout=600, check=False)
-    assert installed.returncode == 0, installed.stdout + installed.stderr
+    folder, node = npm_install(tmp_path_factory, MULTITOOL, "install the SARIF multitool",
+                               timeout=600)
     located = subprocess.run([node, "-p", "require('@microsoft/sarif-multitool')"],
                              cwd=folder, capture_output=True, text=True, timeout=60, check=True)
     binary = Path(located.stdout.strip())
