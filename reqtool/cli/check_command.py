@@ -74,7 +74,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _check(args: argparse.Namespace) -> CheckResult:
     from reqtool.check.runner import CheckResult, check_paths, resolve_config
-    from reqtool.exchange.source_check import check_sources, is_foreign
+    from reqtool.exchange.formats import is_foreign
 
     paths: list[str] | None = args.paths or None
     config = None
@@ -92,6 +92,8 @@ def _check(args: argparse.Namespace) -> CheckResult:
                              "file is checked where it is (run `reqtool import` to convert it)")
         _fix(args, paths)
     if foreign:
+        from reqtool.exchange.source_check import check_sources
+
         return check_sources(args.paths, config_file=args.config)
     return check_paths(paths, config=config, config_file=args.config)
 

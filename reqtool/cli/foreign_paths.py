@@ -16,7 +16,7 @@ from reqtool.load.diagnostics import SourceError
 def refuse_foreign(paths: Sequence[str] | None, command: str) -> None:
     """Raise ``SourceError`` (one line, exit 2) for the first of ``paths`` that is a file of
     another tool, before anything is read or written."""
-    from reqtool.exchange.source_check import is_foreign
+    from reqtool.exchange.formats import is_foreign
 
     for path in paths or ():
         if is_foreign(path):

@@ -17,6 +17,7 @@ from reqtool.atomic_write import write_atomic
 from reqtool.exchange.document_data import ordered_requirement
 from reqtool.exchange.docx_import import read_docx
 from reqtool.exchange.field_mapping import FieldMap
+from reqtool.exchange.formats import FORMATS
 from reqtool.exchange.imported import ImportedDocument
 from reqtool.exchange.reqif_import import convert_reqif, parse_reqif
 from reqtool.exchange.reqifz_archive import MAX_MEMBER_BYTES, read_archive
@@ -29,8 +30,6 @@ from reqtool.load.yaml_reader import parse_yaml
 
 _REQUIREMENT: TypeAdapter[Any] = TypeAdapter(Requirement)
 
-FORMATS = {".reqif": "reqif", ".xml": "reqif", ".reqifz": "reqifz", ".xlsx": "xlsx",
-           ".docx": "docx"}
 YAML_SUFFIXES = (".yaml", ".yml")
 
 

@@ -18,16 +18,12 @@ from typing import Any
 
 from reqtool.check.runner import CheckResult, check_paths, display_path, resolve_config
 from reqtool.exchange.field_mapping import FieldMap, build_field_map
+from reqtool.exchange.formats import is_foreign
 from reqtool.exchange.imported import SourceLocation
-from reqtool.exchange.importing import FORMATS, convert_file
+from reqtool.exchange.importing import convert_file
 from reqtool.load.diagnostics import Finding, Position, SourceError
 from reqtool.load.documents import LoadedDocument, build_document
 from reqtool.load.yaml_reader import LoadedYaml, PathKey
-
-
-def is_foreign(path: str | Path) -> bool:
-    """Whether ``path`` is a document of another tool that ``check`` imports in memory."""
-    return Path(path).suffix.lower() in FORMATS
 
 
 def memory_yaml(data: dict[str, Any], name: str) -> LoadedYaml:
