@@ -14,6 +14,7 @@ from reqtool.exchange.field_mapping import build_field_map
 from reqtool.exchange.importing import convert_file
 from reqtool.exchange.source_check import check_sources
 from reqtool.load.yaml_reader import read_yaml
+from tests.exchange.sheets import write_sheet
 
 Cli = Callable[..., tuple[int, str, str]]
 docx = pytest.importorskip("docx")
@@ -111,15 +112,7 @@ def test_word_table_with_two_columns_on_one_field_is_an_error(tmp_path: Path, cl
 
 
 def _sheet(path: Path, rows: list[list[Any]], formats: dict[str, str] | None = None) -> Path:
-    workbook = openpyxl.Workbook()
-    sheet = workbook.active
-    sheet.title = "Sheet1"
-    for row in rows:
-        sheet.append(row)
-    for cell, number_format in (formats or {}).items():
-        sheet[cell].number_format = number_format
-    workbook.save(path)
-    return path
+    return write_sheet(path, rows, "Sheet1", formats)
 
 
 def test_excel_value_unit_operator_percent_and_doors_columns(tmp_path: Path) -> None:

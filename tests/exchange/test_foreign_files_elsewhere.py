@@ -13,6 +13,7 @@ import pytest
 from reqtool.check.runner import check_paths
 from reqtool.exchange.source_check import check_sources
 from reqtool.load.yaml_reader import read_yaml
+from tests.exchange.sheets import write_sheet
 
 docx = pytest.importorskip("docx")
 openpyxl = pytest.importorskip("openpyxl")
@@ -23,13 +24,7 @@ ROOT = Path(__file__).parents[2]
 
 
 def _sheet(path: Path, rows: list[list[Any]], title: str = "Reqs") -> Path:
-    workbook = openpyxl.Workbook()
-    sheet = workbook.active
-    sheet.title = title
-    for row in rows:
-        sheet.append(row)
-    workbook.save(path)
-    return path
+    return write_sheet(path, rows, title)
 
 
 def _foreign_files(folder: Path) -> list[Path]:

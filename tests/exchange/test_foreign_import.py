@@ -9,6 +9,7 @@ from typing import Any
 import pytest
 
 from reqtool.load.yaml_reader import read_yaml
+from tests.exchange.sheets import write_sheet
 
 Cli = Callable[..., tuple[int, str, str]]
 Write = Callable[[str, str], Path]
@@ -71,14 +72,7 @@ def test_bad_mapping_file(text: str, words: str, tmp_path: Path, cli: Cli, write
 
 
 def _workbook(path: Path, rows: list[list[Any]], sheet: str = "Spec") -> Path:
-    openpyxl = pytest.importorskip("openpyxl")
-    workbook = openpyxl.Workbook()
-    worksheet = workbook.active
-    worksheet.title = sheet
-    for row in rows:
-        worksheet.append(row)
-    workbook.save(path)
-    return path
+    return write_sheet(path, rows, sheet)
 
 
 ROWS: list[list[Any]] = [
