@@ -166,7 +166,7 @@ def coefficient_rows(spec: AnalysisSpec, times: FloatArray, wind: WindProfile,
         rows[:, pl.K_D] = _interp(times, gt, [g.K_d.value for g in table])
     altitude = _altitude(spec, times)
     rows[:, pl.WIND] = wind.speed(altitude, times)
-    return pl.add_gravity_columns(rows)
+    return pl.add_derived_columns(rows)
 
 
 def _altitude(spec: AnalysisSpec, times: FloatArray) -> FloatArray:

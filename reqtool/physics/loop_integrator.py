@@ -26,9 +26,11 @@ What is exact and what is approximated (classical RK4, step h):
 Compiled with numba's numpy error model (a division by zero gives inf/NaN, which the blow-up
 check catches, instead of a Python exception check in every division: 2.5x faster).
 
-A grid row is scaled as it is read, ``grid[r, c]·scale[c] + offset[c]``, with the wind
-column read from ``wind[r]`` instead (the campaign's dispersions and drawn wind profiles), so
-a dispersed grid is never copied.
+``fly`` scales the grid once per batch, ``grid[r, c]·scale[c] + offset[c]`` with the wind
+column from ``wind[r]`` instead (the campaign's dispersions and drawn wind profiles) and 1/u
+recomputed, into its own array: the caller's grid is never changed, and the flights of the
+batch (the superposition pair) read their rows from it without copying one per step (which
+took a third of a flight's time).
 """
 
 from __future__ import annotations
@@ -46,6 +48,8 @@ from reqtool.physics.pitch_loop import (
     ACTUATOR_FIRST_ORDER,
     ACTUATOR_IDEAL,
     ACTUATOR_SECOND_ORDER,
+    INV_U,
+    N_COLUMNS,
     N_RIGID,
     OUT_ALPHA,
     OUT_BETA,
@@ -68,6 +72,7 @@ from reqtool.physics.pitch_loop import (
     W,
     clip,
     command_of,
+    flex_sizes,
     rates,
 )
 
@@ -103,59 +108,68 @@ N_TRACE = 3
 N_TAIL_ARRAYS = 9
 
 
-@njit(cache=True, inline="always", error_model="numpy")
-def _row(grid: FloatArray, wind: FloatArray, r: int, scale: FloatArray, offset: FloatArray,
-         out: FloatArray) -> None:
-    for c in range(grid.shape[1]):
-        out[c] = grid[r, c] * scale[c] + offset[c]
-    out[WIND] = wind[r] * scale[WIND] + offset[WIND]
+@njit(cache=True, error_model="numpy")
+def scaled_rows(grid: FloatArray, wind: FloatArray, scale: FloatArray, offset: FloatArray,
+                out: FloatArray) -> None:
+    """``out[r, c] = grid[r, c]·scale[c] + offset[c]``, the wind column from ``wind``, and
+    the derived 1/u from the scaled u (u may be dispersed)."""
+    for r in range(grid.shape[0]):
+        for c in range(N_COLUMNS):
+            out[r, c] = grid[r, c] * scale[c] + offset[c]
+        out[r, WIND] = wind[r] * scale[WIND] + offset[WIND]
+        out[r, INV_U] = 1.0 / out[r, U]
 
 
 @njit(cache=True, inline="always", error_model="numpy")
 def _stage(w: float, th: float, q: float, z: float, a1: float, a2: float, tail: FloatArray,
            row: FloatArray, wind_factor: float, given: bool, command: float, beta_max: float,
            rate_limit: float, actuator: int, omega: float, zeta: float, flex: FloatArray,
-           d_tail: FloatArray) -> tuple[float, float, float, float, float, float, float]:
+           modes: int, filters: int, d_tail: FloatArray,
+           ) -> tuple[float, float, float, float, float, float, float]:
     """One rates evaluation; the command is the controller's (or ``command`` if given)."""
-    u = command if given else command_of(th, q, z, row, flex, tail)
+    u = command if given else command_of(th, q, z, row, flex, modes, filters, tail)
     return rates(w, th, q, z, a1, a2, tail, row, wind_factor, u, beta_max, rate_limit,
-                 actuator, omega, zeta, flex, d_tail)
+                 actuator, omega, zeta, flex, modes, filters, d_tail)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
 def _rk4(w: float, th: float, q: float, z: float, a1: float, a2: float, tail: FloatArray,
          r0: FloatArray, r1: FloatArray, r2: FloatArray, wind_factor: float, given: bool,
          u1: float, u2: float, u3: float, u4: float, beta_max: float, rate_limit: float,
-         actuator: int, omega: float, zeta: float, flex: FloatArray, dt: float,
-         k1: FloatArray, k2: FloatArray, k3: FloatArray, k4: FloatArray, xs: FloatArray,
-         tail_new: FloatArray) -> tuple[float, float, float, float, float, float, float,
-                                        float, float, float, float, float, float]:
+         actuator: int, omega: float, zeta: float, flex: FloatArray, sizes: tuple[int, int],
+         dt: float, k1: FloatArray, k2: FloatArray, k3: FloatArray, k4: FloatArray,
+         xs: FloatArray, tail_new: FloatArray,
+         ) -> tuple[float, float, float, float, float, float, float, float, float, float, float,
+                    float, float]:
     """One RK4 step from (w, θ, q, z, act_1, act_2, tail): returns β at the step start, the
     six scalar states at the step end and their rates at the start (k1); the tail's new
-    states go into ``tail_new`` and its k1 into ``k1``."""
+    states go into ``tail_new`` and its k1 into ``k1``. ``sizes`` is ``flex_sizes(flex)``
+    (one argument: CPython calls a function of more than 30 arguments with *args, which
+    numba cannot inline)."""
+    modes, filters = sizes
     n = tail.size
     half = 0.5 * dt
     beta, k1w, k1t, k1q, k1z, k1a, k1b = _stage(
         w, th, q, z, a1, a2, tail, r0, wind_factor, given, u1, beta_max, rate_limit,
-        actuator, omega, zeta, flex, k1)
+        actuator, omega, zeta, flex, modes, filters, k1)
     for j in range(n):
         xs[j] = tail[j] + half * k1[j]
     _, k2w, k2t, k2q, k2z, k2a, k2b = _stage(
         w + half * k1w, th + half * k1t, q + half * k1q, z + half * k1z, a1 + half * k1a,
         a2 + half * k1b, xs, r1, wind_factor, given, u2, beta_max, rate_limit, actuator,
-        omega, zeta, flex, k2)
+        omega, zeta, flex, modes, filters, k2)
     for j in range(n):
         xs[j] = tail[j] + half * k2[j]
     _, k3w, k3t, k3q, k3z, k3a, k3b = _stage(
         w + half * k2w, th + half * k2t, q + half * k2q, z + half * k2z, a1 + half * k2a,
         a2 + half * k2b, xs, r1, wind_factor, given, u3, beta_max, rate_limit, actuator,
-        omega, zeta, flex, k3)
+        omega, zeta, flex, modes, filters, k3)
     for j in range(n):
         xs[j] = tail[j] + dt * k3[j]
     _, k4w, k4t, k4q, k4z, k4a, k4b = _stage(
         w + dt * k3w, th + dt * k3t, q + dt * k3q, z + dt * k3z, a1 + dt * k3a,
         a2 + dt * k3b, xs, r2, wind_factor, given, u4, beta_max, rate_limit, actuator,
-        omega, zeta, flex, k4)
+        omega, zeta, flex, modes, filters, k4)
     sixth = dt / 6.0
     for j in range(n):
         tail_new[j] = tail[j] + sixth * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
@@ -194,35 +208,40 @@ def fly(grid: FloatArray, wind: FloatArray, scale: FloatArray, offset: FloatArra
     ``flex`` (``pitch_loop.flex_parameters``) adds the bending modes and command filters,
     whose states are part of ``x0``. Returns the last step index any flight reached.
     """
+    if grid.shape[1] != N_COLUMNS or wind.size != grid.shape[0]:
+        raise ValueError("grid must have pitch_loop.N_COLUMNS columns, wind one row per grid row")
     n = wind_factors.size
     n_act = 0 if actuator == ACTUATOR_IDEAL else (1 if actuator == ACTUATOR_FIRST_ORDER else 2)
     tails = np.empty((N_TAIL_ARRAYS, x0.size - N_RIGID - n_act))
-    rows = np.empty((4, grid.shape[1]))
+    rows = np.empty((grid.shape[0], N_COLUMNS))
+    scaled_rows(grid, wind, scale, offset, rows)
     history = np.empty((n_steps + 2, 2)) if delay_steps > 0 else np.empty((1, 2))
     last_any = 0
     for i in range(n):
-        last = _fly_one(grid, wind, scale, offset, dt, n_steps, x0, wind_factors[i],
-                        beta_maxes[i], rate_limits[i], error_limit, actuator, omega, zeta,
-                        delay_steps, trace, i, summary, flex, tails, rows, history)
+        last = _fly_one(rows, dt, n_steps, x0, wind_factors[i], beta_maxes[i],
+                        rate_limits[i], error_limit, actuator, omega, zeta, delay_steps,
+                        trace, i, summary, flex, tails, history)
         last_any = max(last_any, last)
     return last_any
 
 
 @jit_without_refcount
-def _fly_one(grid: FloatArray, wind: FloatArray, scale: FloatArray, offset: FloatArray,
-             dt: float, n_steps: int, x0: FloatArray, wf: float, bm: float, rl: float,
-             error_limit: float, actuator: int, omega: float, zeta: float, delay_steps: int,
-             trace: FloatArray, i: int, summary: FloatArray, flex: FloatArray,
-             tails: FloatArray, rows: FloatArray, history: FloatArray) -> int:
+def _fly_one(rows: FloatArray, dt: float, n_steps: int, x0: FloatArray, wf: float,
+             bm: float, rl: float, error_limit: float, actuator: int, omega: float,
+             zeta: float, delay_steps: int, trace: FloatArray, i: int, summary: FloatArray,
+             flex: FloatArray, tails: FloatArray, history: FloatArray) -> int:
     """Flight ``i`` of ``fly``: the rigid body's and the actuator's states in locals, the
-    tail of bending/filter states and the grid rows in ``fly``'s scratch arrays (``tails``
-    (N_TAIL_ARRAYS, tail size), ``rows`` (4, columns), ``history`` (n_steps + 2, 2) when
-    delayed). Compiled without numba's reference counting (``_nrt=False``: it allocates
-    nothing), which would otherwise cost an atomic increment and decrement per array per
-    rates call, three quarters of the time of a flight."""
+    tail of bending/filter states in ``fly``'s scratch arrays (``tails`` (N_TAIL_ARRAYS,
+    tail size), ``history`` (n_steps + 2, 2) when delayed), the coefficient rows read in
+    place from ``rows`` (``fly``'s scaled grid). Compiled without numba's reference
+    counting (``_nrt=False``: it allocates nothing), which would otherwise cost an atomic
+    increment and decrement per array per rates call, three quarters of the time of a
+    flight."""
     n_act = 0 if actuator == ACTUATOR_IDEAL else (1 if actuator == ACTUATOR_FIRST_ORDER else 2)
     base = N_RIGID + n_act
     nt = x0.size - base
+    sizes = flex_sizes(flex)  # decoded once, not at every rates call
+    modes, filters = sizes
     compact = trace.shape[2] == 3
     record = trace.shape[0] > 0
     tail, tail_new, tail_prev, f_tail_prev = tails[0], tails[1], tails[2], tails[3]
@@ -231,8 +250,7 @@ def _fly_one(grid: FloatArray, wind: FloatArray, scale: FloatArray, offset: Floa
         tail[j] = x0[base + j]
         tail_prev[j] = 0.0
         f_tail_prev[j] = 0.0
-    columns = grid.shape[1]
-    r0, r1, r2, r1_prev = rows[0], rows[1], rows[2], rows[3]
+    r0 = r1 = r2 = r1_prev = rows[0]  # the rows at the step's start, middle, end; last middle
     delayed = delay_steps > 0
     ideal_limited = actuator == ACTUATOR_IDEAL and math.isfinite(rl)
     tracking = True
@@ -247,7 +265,6 @@ def _fly_one(grid: FloatArray, wind: FloatArray, scale: FloatArray, offset: Floa
     max_actuator_rate = 0.0
     status = STATUS_OK
     last = n_steps
-    _row(grid, wind, 0, scale, offset, r0)
     w, th, q, z = x0[W], x0[THETA], x0[Q], x0[Z_INT]
     a1 = x0[ACT_1] if n_act > 0 else 0.0
     a2 = x0[ACT_2] if n_act > 1 else 0.0
@@ -256,15 +273,14 @@ def _fly_one(grid: FloatArray, wind: FloatArray, scale: FloatArray, offset: Floa
     fth = fq = fz = 0.0  # and their rates
     nw, nth, nq, nz, na1, na2 = w, th, q, z, a1, a2  # the state at the step's end
     for step in range(n_steps + 1):
+        r0 = rows[2 * step]
         if step > 0:
-            for c in range(columns):
-                r1_prev[c] = r1[c]
-                r0[c] = r2[c]
+            r1_prev = rows[2 * step - 1]
         finishing = step == n_steps
         if not finishing:
-            _row(grid, wind, 2 * step + 1, scale, offset, r1)
-            _row(grid, wind, 2 * step + 2, scale, offset, r2)
-        cmd_now = command_of(th, q, z, r0, flex, tail)
+            r1 = rows[2 * step + 1]
+            r2 = rows[2 * step + 2]
+        cmd_now = command_of(th, q, z, r0, flex, modes, filters, tail)
         u1 = cmd_now
         u2 = 0.0
         u3 = 0.0
@@ -275,13 +291,14 @@ def _fly_one(grid: FloatArray, wind: FloatArray, scale: FloatArray, offset: Floa
                 _, _, dth, dq, dz, _, _ = rates(
                     w, th, q, z, a1, a2, tail, r0, wf,
                     _delayed(history, step, 0, delay_steps), bm, rl, actuator, omega,
-                    zeta, flex, k1)
+                    zeta, flex, modes, filters, k1)
                 for j in range(nt):
                     xs[j] = 0.5 * (tail_prev[j] + tail[j]) + 0.125 * dt * (f_tail_prev[j] - k1[j])
                 history[step - 1, 1] = command_of(
                     0.5 * (pth + th) + 0.125 * dt * (fth - dth),
                     0.5 * (pq + q) + 0.125 * dt * (fq - dq),
-                    0.5 * (pz + z) + 0.125 * dt * (fz - dz), r1_prev, flex, xs)
+                    0.5 * (pz + z) + 0.125 * dt * (fz - dz), r1_prev, flex, modes, filters,
+                    xs)
             u1 = _delayed(history, step, 0, delay_steps)
             u2 = _delayed(history, step, 1, delay_steps)
             u3 = u2
@@ -290,11 +307,11 @@ def _fly_one(grid: FloatArray, wind: FloatArray, scale: FloatArray, offset: Floa
             if ideal_limited and not tracking:
                 beta, _, k1t, k1q, k1z, k1a, _ = rates(
                     w, th, q, z, a1, a2, tail, r0, wf, ramp, bm, rl, actuator, omega, zeta,
-                    flex, k1)
+                    flex, modes, filters, k1)
             else:
                 beta, _, k1t, k1q, k1z, k1a, _ = _stage(
                     w, th, q, z, a1, a2, tail, r0, wf, delayed, u1, bm, rl, actuator, omega,
-                    zeta, flex, k1)
+                    zeta, flex, modes, filters, k1)
         else:
             beta = math.nan
             k1t = k1q = k1z = k1a = 0.0
@@ -302,10 +319,11 @@ def _fly_one(grid: FloatArray, wind: FloatArray, scale: FloatArray, offset: Floa
             if not (ideal_limited and not tracking):
                 (beta, nw, nth, nq, nz, na1, na2, _, k1t, k1q, k1z, k1a, _) = _rk4(
                     w, th, q, z, a1, a2, tail, r0, r1, r2, wf, delayed, u1, u2, u3, u4, bm,
-                    rl, actuator, omega, zeta, flex, dt, k1, k2, k3, k4, xs, tail_new)
+                    rl, actuator, omega, zeta, flex, sizes, dt, k1, k2, k3, k4, xs,
+                    tail_new)
                 if ideal_limited:  # would β move faster than the limit over this step?
-                    target = clip(u4 if delayed
-                                  else command_of(nth, nq, nz, r2, flex, tail_new), bm)
+                    target = clip(u4 if delayed else command_of(
+                        nth, nq, nz, r2, flex, modes, filters, tail_new), bm)
                     if abs(target - beta) > rl * dt:
                         tracking = False
                         ramp = beta
@@ -317,11 +335,11 @@ def _fly_one(grid: FloatArray, wind: FloatArray, scale: FloatArray, offset: Floa
                 middle = start + s * rl * 0.5 * dt
                 (beta, nw, nth, nq, nz, na1, na2, _, k1t, k1q, k1z, k1a, _) = _rk4(
                     w, th, q, z, a1, a2, tail, r0, r1, r2, wf, True, start, middle, middle,
-                    start + s * rl * dt, bm, rl, actuator, omega, zeta, flex, dt,
+                    start + s * rl * dt, bm, rl, actuator, omega, zeta, flex, sizes, dt,
                     k1, k2, k3, k4, xs, tail_new)
                 ramp = start + s * rl * dt
-                after = clip(u4 if delayed else command_of(nth, nq, nz, r2, flex, tail_new),
-                             bm)
+                after = clip(u4 if delayed else command_of(
+                    nth, nq, nz, r2, flex, modes, filters, tail_new), bm)
                 if s * (ramp - after) >= 0.0:  # the ramp has met the command
                     tracking = True
         error = th - r0[THETA_REF]
@@ -348,7 +366,7 @@ def _fly_one(grid: FloatArray, wind: FloatArray, scale: FloatArray, offset: Floa
                 trace[step, i, OUT_Q] = q
                 trace[step, i, OUT_W] = w
                 trace[step, i, OUT_ERROR] = error
-                trace[step, i, OUT_ALPHA] = (w - wf * r0[WIND]) / r0[U]
+                trace[step, i, OUT_ALPHA] = (w - wf * r0[WIND]) * r0[INV_U]
                 trace[step, i, OUT_WIND] = wf * r0[WIND]
         finite = (math.isfinite(beta) and abs(w) < BLOW_UP_BOUND  # also catches NaN
                   and abs(th) < BLOW_UP_BOUND and abs(q) < BLOW_UP_BOUND

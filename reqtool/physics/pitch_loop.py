@@ -41,13 +41,14 @@ from numba import njit
 
 FloatArray = npt.NDArray[np.float64]
 
-# Columns of the coefficient grid (one row per half step). The last two are derived
-# (``add_gravity_columns``) so that the inner loop needs no sin/cos.
+# Columns of the coefficient grid (one row per half step). The last three are derived
+# (``add_derived_columns``) so that the inner loop needs no sin/cos and no division.
 (U, Z_ALPHA, Z_BETA, MU_ALPHA, MU_BETA, MU_Q, THETA_0, GRAVITY, THETA_REF, K_P, K_I, K_D, WIND,
- G_SIN, G_COS) = range(15)
-N_COLUMNS = 15
+ G_SIN, G_COS, INV_U) = range(16)
+N_COLUMNS = 16
 COLUMN_NAMES = ("u", "Z_alpha", "Z_beta", "mu_alpha", "mu_beta", "mu_q", "theta_0", "g",
-                "theta_ref", "K_p", "K_i", "K_d", "wind", "g_sin_theta_0", "g_cos_theta_0")
+                "theta_ref", "K_p", "K_i", "K_d", "wind", "g_sin_theta_0", "g_cos_theta_0",
+                "inv_u")
 
 # State indices. The rigid body and the controller's integral come first; the actuator's
 # states (if any) start at ACT_1.
@@ -132,10 +133,13 @@ def flex_parameters(modes: FloatArray, a: FloatArray, b: FloatArray, c: FloatArr
         np.asarray(c, float).reshape(-1), np.array([float(d)])]).astype(np.float64)
 
 
-def add_gravity_columns(rows: FloatArray) -> FloatArray:
-    """Fill the derived columns g·sin θ_0 and g·cos θ_0 of Eq. 14's gravity term, in place."""
+def add_derived_columns(rows: FloatArray) -> FloatArray:
+    """Fill the derived columns, in place: g·sin θ_0 and g·cos θ_0 of Eq. 14's gravity term
+    and 1/u of its angle of attack (α = (w - v_wind)·(1/u): the integrator's inner loop then
+    multiplies where a division would sit on the critical path of every RK4 stage)."""
     rows[:, G_SIN] = rows[:, GRAVITY] * np.sin(rows[:, THETA_0])
     rows[:, G_COS] = rows[:, GRAVITY] * np.cos(rows[:, THETA_0])
+    rows[:, INV_U] = 1.0 / rows[:, U]
     return rows
 
 
@@ -153,6 +157,12 @@ def coefficient_grid(times: FloatArray, table_times: FloatArray, table: FloatArr
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def flex_sizes(flex: FloatArray) -> tuple[int, int]:
+    """The number of bending modes and of command-filter states in ``flex``."""
+    return int(flex[FLEX_MODES]), int(flex[FLEX_FILTER_STATES])
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def clip(value: float, limit: float) -> float:
     """``value`` limited to ±``limit`` (the identity for ``limit = inf``)."""
     if value > limit:
@@ -164,11 +174,12 @@ def clip(value: float, limit: float) -> float:
 
 @njit(cache=True, inline="always", error_model="numpy")
 def sensed_law(theta: float, q: float, z: float, row: FloatArray, flex: FloatArray,
-               tail: FloatArray) -> float:
+               modes: int, tail: FloatArray) -> float:
     """The control law of Fig. 2 on the sensed signals, u_c = K_p·(θ_s - θ_ref) + K_i·z
     + K_d·q_s, with θ_s = θ + Σ σ_att,i·η_i and q_s = q + Σ σ_rate,i·η_i' (bending; the
-    η's are in ``tail``, the states after the actuator's)."""
-    for i in range(int(flex[FLEX_MODES])):
+    η's are in ``tail``, the states after the actuator's; ``modes`` is ``flex_sizes(flex)[0]``,
+    decoded once per flight)."""
+    for i in range(modes):
         p = FLEX_HEADER + MODE_FIELDS * i
         theta += flex[p + MODE_ATTITUDE_SLOPE] * tail[2 * i]
         q += flex[p + MODE_RATE_SLOPE] * tail[2 * i + 1]
@@ -178,15 +189,16 @@ def sensed_law(theta: float, q: float, z: float, row: FloatArray, flex: FloatArr
 
 @njit(cache=True, inline="always", error_model="numpy")
 def command_of(theta: float, q: float, z: float, row: FloatArray, flex: FloatArray,
-               tail: FloatArray) -> float:
+               modes: int, filters: int, tail: FloatArray) -> float:
     """The nozzle command at the actuator's input (before any delay): the control law
     (``sensed_law``; without bending the paper's β_cmd = K_p·(θ - θ_ref) + K_i·z + K_d·q)
-    through the command filters, command = C_f x_f + D_f u_c."""
-    u = sensed_law(theta, q, z, row, flex, tail)
-    modes = int(flex[FLEX_MODES])
-    f = int(flex[FLEX_FILTER_STATES])
+    through the command filters, command = C_f x_f + D_f u_c (``modes``, ``filters``:
+    ``flex_sizes(flex)``)."""
+    u = sensed_law(theta, q, z, row, flex, modes, tail)
+    f = filters
     p = FLEX_HEADER + MODE_FIELDS * modes + f * f + f
-    value: float = flex[p + f] * u
+    gain = flex[p + f]  # D_f: 1 without filters (skipped then, off the critical path)
+    value: float = u if gain == 1.0 else gain * u
     for j in range(f):
         value += flex[p + j] * tail[2 * modes + j]
     return value
@@ -196,7 +208,7 @@ def command_of(theta: float, q: float, z: float, row: FloatArray, flex: FloatArr
 def rates(w: float, theta: float, q: float, z: float, act_1: float, act_2: float,
           tail: FloatArray, row: FloatArray, wind_factor: float, command: float,
           beta_max: float, rate_limit: float, actuator: int, omega: float, zeta: float,
-          flex: FloatArray, d_tail: FloatArray,
+          flex: FloatArray, modes: int, filters: int, d_tail: FloatArray,
           ) -> tuple[float, float, float, float, float, float, float]:
     """The loop's equations, once: (β, dw/dt, dθ/dt, dq/dt, dz/dt, d act_1/dt, d act_2/dt)
     (Eqs. 14-15, the actuator) and, into ``d_tail``, the rates of ``tail`` (the bending
@@ -223,12 +235,11 @@ def rates(w: float, theta: float, q: float, z: float, act_1: float, act_2: float
             d_1 = clip(act_2, rate_limit)
             d_2 = (omega * omega * (clip(command, beta_max) - act_1)
                    - 2.0 * zeta * omega * act_2)
-    alpha = (w - wind_factor * row[WIND]) / row[U]
+    alpha = (w - wind_factor * row[WIND]) * row[INV_U]
     d_w = (-row[Z_ALPHA] * alpha + row[Z_BETA] * beta - row[G_SIN]
            - row[G_COS] * (theta - row[THETA_0]) + row[U] * q)
     d_q = -row[MU_Q] * q + row[MU_ALPHA] * alpha - row[MU_BETA] * beta
-    modes = int(flex[FLEX_MODES])
-    f = int(flex[FLEX_FILTER_STATES])
+    f = filters
     theta_s = theta
     for i in range(modes):  # η'' + 2ζωη' + ω²η = g·β, the domain model of the flexible body
         p = FLEX_HEADER + MODE_FIELDS * i
@@ -240,7 +251,7 @@ def rates(w: float, theta: float, q: float, z: float, act_1: float, act_2: float
         theta_s += flex[p + MODE_ATTITUDE_SLOPE] * eta
     d_z = theta_s - row[THETA_REF]
     if f > 0:  # x_f' = A_f x_f + B_f u_c
-        u = sensed_law(theta, q, z, row, flex, tail)
+        u = sensed_law(theta, q, z, row, flex, modes, tail)
         start = 2 * modes
         p = FLEX_HEADER + MODE_FIELDS * modes
         for j in range(f):
@@ -254,8 +265,9 @@ def rates(w: float, theta: float, q: float, z: float, act_1: float, act_2: float
 @njit(cache=True, inline="always", error_model="numpy")
 def controller_command(x: FloatArray, row: FloatArray, flex: FloatArray) -> float:
     """``command_of`` on a whole state vector ``x`` (``state_layout``'s order)."""
-    base = x.size - 2 * int(flex[FLEX_MODES]) - int(flex[FLEX_FILTER_STATES])
-    return command_of(x[THETA], x[Q], x[Z_INT], row, flex, x[base:])
+    modes, filters = flex_sizes(flex)
+    base = x.size - 2 * modes - filters
+    return command_of(x[THETA], x[Q], x[Z_INT], row, flex, modes, filters, x[base:])
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -267,9 +279,10 @@ def loop_rates(x: FloatArray, row: FloatArray, wind_factor: float, command: floa
     act_1 = x[ACT_1] if n_act > 0 else 0.0
     act_2 = x[ACT_2] if n_act > 1 else 0.0
     base = N_RIGID + n_act
+    modes, filters = flex_sizes(flex)
     beta, d_w, d_theta, d_q, d_z, d_1, d_2 = rates(
         x[W], x[THETA], x[Q], x[Z_INT], act_1, act_2, x[base:], row, wind_factor, command,
-        beta_max, rate_limit, actuator, omega, zeta, flex, dx[base:])
+        beta_max, rate_limit, actuator, omega, zeta, flex, modes, filters, dx[base:])
     dx[W] = d_w
     dx[THETA] = d_theta
     dx[Q] = d_q

@@ -28,7 +28,7 @@ def row(mu_alpha: float = 3.0, mu_beta: float = 8.2, k_p: float = 1.4307,
     values[pl.MU_ALPHA], values[pl.MU_BETA], values[pl.MU_Q] = mu_alpha, mu_beta, mu_q
     values[pl.GRAVITY], values[pl.THETA_0] = g, math.radians(theta_0_deg)
     values[pl.K_P], values[pl.K_I], values[pl.K_D] = k_p, k_i, k_d
-    return pl.add_gravity_columns(values.reshape(1, -1))[0]
+    return pl.add_derived_columns(values.reshape(1, -1))[0]
 
 
 def vls1_loops(path: Path = VLS1) -> tuple[Any, list[FrozenLoop], ActuatorCase]:

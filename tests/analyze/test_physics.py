@@ -163,14 +163,13 @@ def test_the_flight_loop_is_compiled_without_reference_counting() -> None:
     options = {k: v for k, v in li._fly_one.targetoptions.items() if k != "cache"}
     assert options.get("_nrt") is False
     inner = njit(**options)(li._fly_one.py_func)
-    row = np.zeros((3, pl.N_COLUMNS))
-    row[:, pl.U] = 100.0
+    rows = np.zeros((3, pl.N_COLUMNS))
+    rows[:, pl.U] = 100.0
+    pl.add_derived_columns(rows)
     summary = np.empty((1, li.N_SUMMARY))
-    assert inner(row, row[:, pl.WIND].copy(), np.ones(pl.N_COLUMNS), np.zeros(pl.N_COLUMNS),
-                 0.01, 1, np.zeros(4), 0.0, math.inf, math.inf, math.inf, pl.ACTUATOR_IDEAL,
-                 0.0, 0.0, 0, np.empty((0, 1, 0)), 0, summary, pl.no_flex(),
-                 np.empty((li.N_TAIL_ARRAYS, 0)), np.empty((4, pl.N_COLUMNS)),
-                 np.empty((1, 2))) == 1
+    assert inner(rows, 0.01, 1, np.zeros(4), 0.0, math.inf, math.inf, math.inf,
+                 pl.ACTUATOR_IDEAL, 0.0, 0.0, 0, np.empty((0, 1, 0)), 0, summary, pl.no_flex(),
+                 np.empty((li.N_TAIL_ARRAYS, 0)), np.empty((1, 2))) == 1
     assert summary[0, li.S_STATUS] == pl.STATUS_OK
     text = inner.inspect_llvm(inner.signatures[0])
     assert "NRT_incref" not in text and "NRT_decref" not in text
@@ -179,7 +178,8 @@ def test_the_flight_loop_is_compiled_without_reference_counting() -> None:
     def counted(rows: np.ndarray, flex: np.ndarray) -> float:
         total = 0.0
         for k in range(rows.shape[0]):
-            total += pl.command_of(rows[k, 0], rows[k, 1], 0.0, rows[k], flex, rows[k, 2:])
+            total += pl.command_of(rows[k, 0], rows[k, 1], 0.0, rows[k], flex, 0, 0,
+                                   rows[k, 2:])
         return total
 
     counted(np.zeros((2, pl.N_COLUMNS)), pl.no_flex())
