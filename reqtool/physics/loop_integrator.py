@@ -143,14 +143,17 @@ def _rk4(w: float, th: float, q: float, z: float, a1: float, a2: float, tail: Fl
                     float, float]:
     """One RK4 step from (w, θ, q, z, act_1, act_2, tail): returns β at the step start, the
     six scalar states at the step end and their rates at the start (k1); the tail's new
-    states go into ``tail_new`` and its k1 into ``k1``. ``sizes`` is ``flex_sizes(flex)``
+    states go into ``tail_new`` and its k1 into ``k1``. ``u1`` is always the command at
+    the step's start (the caller has it: the controller's, the delayed one or the ramp's);
+    ``u2``-``u4`` are used where ``given``, else the controller's. ``sizes`` is
+    ``flex_sizes(flex)``
     (one argument: CPython calls a function of more than 30 arguments with *args, which
     numba cannot inline)."""
     modes, filters = sizes
     n = tail.size
     half = 0.5 * dt
     beta, k1w, k1t, k1q, k1z, k1a, k1b = _stage(
-        w, th, q, z, a1, a2, tail, r0, wind_factor, given, u1, beta_max, rate_limit,
+        w, th, q, z, a1, a2, tail, r0, wind_factor, True, u1, beta_max, rate_limit,
         actuator, omega, zeta, flex, modes, filters, k1)
     for j in range(n):
         xs[j] = tail[j] + half * k1[j]
@@ -260,7 +263,8 @@ def _fly_one(rows: FloatArray, dt: float, n_steps: int, x0: FloatArray, wf: floa
     growth = 0
     max_beta = 0.0
     max_error = 0.0
-    max_rate = 0.0
+    max_step = 0.0  # max |Δβ| over a step; max |dβ/dt| = max_step/dt, the same float as
+    # the max of the quotients (rounding is monotonic), one division per flight
     max_command = 0.0
     max_actuator_rate = 0.0
     status = STATUS_OK
@@ -352,7 +356,7 @@ def _fly_one(rows: FloatArray, dt: float, n_steps: int, x0: FloatArray, wf: floa
         max_command = max(max_command, abs(u1))
         max_actuator_rate = max(max_actuator_rate, abs(signed_rate))
         if step > 0:
-            max_rate = max(max_rate, abs(beta - previous_beta) / dt)
+            max_step = max(max_step, abs(beta - previous_beta))
         previous_beta = beta
         if record:
             if compact:
@@ -403,7 +407,7 @@ def _fly_one(rows: FloatArray, dt: float, n_steps: int, x0: FloatArray, wf: floa
     summary[i, S_LAST] = last
     summary[i, S_MAX_BETA] = max_beta
     summary[i, S_MAX_ERROR] = max_error
-    summary[i, S_MAX_RATE] = max_rate
+    summary[i, S_MAX_RATE] = max_step / dt
     summary[i, S_MAX_COMMAND] = max_command
     summary[i, S_MAX_ACTUATOR_RATE] = max_actuator_rate
     return last
