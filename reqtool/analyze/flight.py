@@ -61,7 +61,7 @@ class FlightModel:
     """The analysis file as arrays for the kernel, plus what is needed to run it."""
 
     times: FloatArray  # step boundaries, s
-    grid: FloatArray  # (2·n_steps + 1, 15) on half steps, SI/rad
+    grid: FloatArray  # (2·n_steps + 1, pitch_loop.N_COLUMNS) on half steps, SI/rad
     dt: float
     n_steps: int
     x0: FloatArray

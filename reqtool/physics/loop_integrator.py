@@ -193,7 +193,7 @@ def fly(grid: FloatArray, wind: FloatArray, scale: FloatArray, offset: FloatArra
         flex: FloatArray) -> int:
     """Integrate len(wind_factors) flights of the closed loop over ``n_steps`` steps of ``dt``.
 
-    ``grid`` is the (2·n_steps + 1, 15) coefficient grid on the half-step times (row 2k is
+    ``grid`` is the (2·n_steps + 1, N_COLUMNS) coefficient grid on the half-step times (row 2k is
     step k's start), read as described in the module docstring; its wind profile (unit
     factor) times each flight's ``wind_factors[i]`` is the wind. ``beta_maxes[i]`` (rad)
     saturates the nozzle, ``rate_limits[i]`` (rad/s) limits its rate (``inf`` for none).

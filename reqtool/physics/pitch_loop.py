@@ -145,7 +145,7 @@ def add_derived_columns(rows: FloatArray) -> FloatArray:
 
 def coefficient_grid(times: FloatArray, table_times: FloatArray, table: FloatArray,
                      ) -> FloatArray:
-    """Linearly interpolate ``table`` (rows at ``table_times``, 15 columns) onto ``times``.
+    """Linearly interpolate ``table`` (rows at ``table_times``, its columns) onto ``times``.
 
     Outside the table the end rows are held (np.interp semantics): a one-row table is a
     frozen linearisation point. Returns a C-contiguous (len(times), columns) array.
