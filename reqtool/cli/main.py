@@ -46,6 +46,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.print_help(sys.stderr)
         return EXIT_INPUT
     from reqtool.load.diagnostics import SourceError
+    from reqtool.physics.numba_blas_probe import skip_numba_blas_probe
+
+    skip_numba_blas_probe()  # 0.16 s of scipy.linalg that the kernels never use
 
     try:
         status: int = args.run(args)

@@ -5,7 +5,8 @@ Each module named here was once imported by the analyze process without being us
 scipy.optimize for one root finder (now ``reqtool.physics.brent``), dask and jinja2 through
 pint (pint imports dask whenever it is installed), the checker and the campaign code for
 storing the result for ``reqtool verify``, and the requirement document's models for one
-field type. matplotlib only draws plots, so ``--no-plots`` must not load it.
+field type. matplotlib only draws plots, so ``--no-plots`` must not load it. scipy.linalg
+came with numba's BLAS probe (``reqtool.physics.numba_blas_probe``).
 """
 
 from __future__ import annotations
@@ -19,8 +20,8 @@ import pytest
 
 from tests.conftest import ROOT
 
-UNUSED = ("scipy.optimize", "dask", "jinja2", "control", "matplotlib", "lxml", "openpyxl",
-          "docx", "reqif", "pygls", "reqtool.check.runner", "reqtool.campaign",
+UNUSED = ("scipy.optimize", "scipy.linalg", "dask", "jinja2", "control", "matplotlib", "lxml",
+          "openpyxl", "docx", "reqif", "pygls", "reqtool.check.runner", "reqtool.campaign",
           "reqtool.load.model")
 
 
@@ -53,3 +54,36 @@ def test_analyze_imports_no_unused_library(tmp_path: Path, mode: list[str]) -> N
     if not mode:
         assert result["steps"]["critical_wind_factor"] > 0 and result["outputs"]
     assert found == []
+
+
+def _after_a_kernel_call(skip: bool) -> dict[str, object]:
+    code = (
+        "import json, sys\n"
+        "from reqtool.physics.numba_blas_probe import skip_numba_blas_probe\n"
+        + ("skip_numba_blas_probe()\n" if skip else "")
+        + "import numpy as np\n"
+        "from reqtool.physics import pitch_loop as pl\n"
+        "a = pl.closed_loop_matrix(pl.add_derived_columns(np.ones((1, pl.N_COLUMNS)))[0],\n"
+        "                          pl.ACTUATOR_IDEAL, 0.0, 0.0)\n"
+        "linalg_then = 'scipy.linalg' in sys.modules\n"
+        "import scipy.linalg\n"
+        "import numba.np.arraymath as arraymath\n"
+        "print(json.dumps({'linalg': linalg_then, 'blas': arraymath._HAVE_BLAS,\n"
+        "                  'shape': list(a.shape), 'solve': float(scipy.linalg.solve(\n"
+        "                      np.eye(2), np.ones(2))[0])}))\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          cwd=ROOT, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    result: dict[str, object] = json.loads(proc.stdout.strip().splitlines()[-1])
+    return result
+
+
+def test_numba_s_blas_probe_is_skipped_only_where_asked() -> None:
+    """With the probe skipped (the CLI's process), a kernel runs without loading
+    scipy.linalg, numba records no BLAS, and scipy.linalg still imports and works after;
+    without it (a notebook importing reqtool), numba probes and keeps its BLAS."""
+    skipped = _after_a_kernel_call(skip=True)
+    assert skipped == {"linalg": False, "blas": False, "shape": [4, 4], "solve": 1.0}
+    probed = _after_a_kernel_call(skip=False)
+    assert probed == {"linalg": True, "blas": True, "shape": [4, 4], "solve": 1.0}
