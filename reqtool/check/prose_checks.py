@@ -14,6 +14,7 @@ from reqtool.check.rules import RULES
 from reqtool.load.diagnostics import Finding
 from reqtool.load.documents import Entry, LoadedDocument
 from reqtool.load.model import AnyRequirement, DutyCycle, Requirement, TextRequirement
+from reqtool.load.plural import counted
 from reqtool.load.prose import ReadParameter, ReadValue, read_parameters
 from reqtool.load.quantities import Quantity
 
@@ -139,7 +140,7 @@ def _mismatch(req: AnyRequirement, value: ReadValue) -> tuple[str, str] | None:
     if isinstance(req, DutyCycle):
         points = req.all_points()
         if value.point >= len(points):
-            return (f"the requirement has {len(points)} duty-cycle point(s), the text "
+            return (f"the requirement has {counted(len(points), 'duty-cycle point')}, the text "
                     f"{value.point + 1} or more"), "points" if req.points else "amplitude"
         typed = getattr(points[value.point], field, None)
         path = "points" if req.points else field

@@ -9,6 +9,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from reqtool.load.plural import counted
+
 FORMATS = ("text", "json")
 
 
@@ -86,7 +88,7 @@ def run(args: argparse.Namespace) -> int:
         if shown:
             text += "\n  case inputs: " + ", ".join(
                 f"{k} {v:.6g}{' ' + units[k] if units.get(k) else ''}" for k, v in shown.items())
-        text += f"\n  wrote {len(files)} files under {args.out}/"
+        text += f"\n  wrote {counted(len(files), 'file')} under {args.out}/"
     sys.stdout.write(text + "\n")
     return 0
 
@@ -136,7 +138,7 @@ def _stability_only(args: argparse.Namespace) -> int:
     else:
         text = (f"{analysis.spec.analysis}  ({analysis.source.file})\n\n"
                 + stability_table(result, None)
-                + f"\n\n  inputs sha256 {analysis.fingerprint}\n  wrote {len(files)} files "
-                f"under {args.out}/")
+                + f"\n\n  inputs sha256 {analysis.fingerprint}\n  wrote "
+                f"{counted(len(files), 'file')} under {args.out}/")
     sys.stdout.write(text + "\n")
     return 0

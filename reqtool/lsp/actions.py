@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 from reqtool.exchange.unit_fix import find_text_fixes
 from reqtool.load.diagnostics import Finding, Position, SourceError
+from reqtool.load.plural import counted
 from reqtool.lsp.project import FileState
 from reqtool.lsp.text_spans import LineIndex, Span, position_span, value_span
 
@@ -135,7 +136,9 @@ def unit_actions(state: FileState, first_line: int, last_line: int) -> list[Acti
                       preferred=True)
                for fix, edit in edits if edit.span.touches(first_line, last_line)]
     if len(edits) > 1 or not actions:
-        actions.append(Action(f"Normalise all {len(edits)} unit spelling(s) of the file",
+        spellings = counted(len(edits), "unit spelling")
+        every = "all " if len(edits) > 1 else ""
+        actions.append(Action(f"Normalise {every}{spellings} of the file",
                               [edit for _, edit in edits], fix_all=True))
     return actions
 

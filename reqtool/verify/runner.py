@@ -236,8 +236,8 @@ def accept_verdicts(result: VerificationResult, ids: Sequence[str] | None = None
     if wanted is not None:
         unknown = sorted(wanted - {v.id for v in result.verdicts})
         if unknown:
-            raise SourceError(BASELINE_NAME, f"cannot accept unknown requirement(s): "
-                              f"{', '.join(unknown)}")
+            what = "an unknown requirement" if len(unknown) == 1 else "unknown requirements"
+            raise SourceError(BASELINE_NAME, f"cannot accept {what}: {', '.join(unknown)}")
     count = 0
     for verdict in result.verdicts:
         if wanted is not None and verdict.id not in wanted:

@@ -208,7 +208,7 @@ def test_unit_spellings_are_normalised_as_check_fix_does(project: Path,
     diagnostics, _ = server.wait_diagnostics(file_uri, version=2)
     offered = actions(server, file_uri, 0, diagnostics)
     (fix_all,) = [a for a in offered if a["kind"] == "source.fixAll"]
-    assert fix_all["title"] == "Normalise all 2 unit spelling(s) of the file"
+    assert fix_all["title"] == "Normalise all 2 unit spellings of the file"
     subprocess.run([REQTOOL, "check", "--fix", "requirements/ariane5.yaml"], cwd=project,
                    capture_output=True, check=False)
     assert apply_edits(both, fix_all["edit"]["changes"][file_uri]) == path.read_text(

@@ -132,11 +132,17 @@ def test_synthetic_evidence_is_marked_wherever_a_verdict_is(project: Path, cli: 
     column = header.index("synthetic evidence")
     rows = {r[0]: r for r in sheet.iter_rows(min_row=2, values_only=True)}
     assert rows["VLS-TVC-2"][column] == "yes" and rows["VLS-TVC-1"][column] == "no"
+    marked = sum(flags.values())
+    assert marked > 1
+    assert f"\n  {marked} of them rest on evidence marked synthetic (not a real test)\n" in out
     # Evidence without the word "synthetic" in its comments is real: no mark anywhere.
     for name in ("vls1_step_3deg.csv", "vls1_frequency_response.csv"):
         path = project / "evidence" / name
         path.write_text("".join(line for line in path.read_text().splitlines(keepends=True)
                                 if not line.startswith("#")))
+        if name == "vls1_step_3deg.csv":  # one requirement links the frequency response
+            _, out, _ = cli("verify", "--no-plots")
+            assert "\n  1 of them rests on evidence marked synthetic (not a real test)\n" in out
     flags = {v.id: v.synthetic_evidence
              for v in verify_project([project / "requirements"], plots=False).verdicts}
     assert not any(flags.values())
