@@ -15,6 +15,7 @@ import json
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -36,11 +37,16 @@ def _imported(*args: str) -> tuple[int, list[str], str]:
         "                                             for u in unused))\n"
         "print(json.dumps([status, found, out.getvalue()]))\n"
     )
+    status, found, printed = _last_json_line(code)
+    return int(status), list(found), str(printed)
+
+
+def _last_json_line(code: str) -> Any:
+    """Run ``code`` in a fresh Python process; the JSON of its last printed line."""
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           cwd=ROOT, timeout=300)
     assert proc.returncode == 0, proc.stderr
-    status, found, printed = json.loads(proc.stdout.strip().splitlines()[-1])
-    return int(status), list(found), str(printed)
+    return json.loads(proc.stdout.strip().splitlines()[-1])
 
 
 @pytest.mark.parametrize("mode", [[], ["--stability-only"]], ids=["six steps", "step 7 only"])
@@ -72,10 +78,7 @@ def _after_a_kernel_call(skip: bool) -> dict[str, object]:
         "                  'shape': list(a.shape), 'solve': float(scipy.linalg.solve(\n"
         "                      np.eye(2), np.ones(2))[0])}))\n"
     )
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                          cwd=ROOT, timeout=300)
-    assert proc.returncode == 0, proc.stderr
-    result: dict[str, object] = json.loads(proc.stdout.strip().splitlines()[-1])
+    result: dict[str, object] = _last_json_line(code)
     return result
 
 
