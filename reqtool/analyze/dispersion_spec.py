@@ -68,7 +68,7 @@ class Dispersion(_Strict):
             raise PydanticCustomError(
                 "invalid_value", f"a {self.distribution} dispersion takes '{wanted}' "
                 f"(not '{other}'); the valid forms are {{std: 10 %}} or {{distribution: "
-                "normal, std: 2 m/s}} (normal, σ relative or absolute) and {distribution: "
+                "normal, std: 2 m/s} (normal, σ relative or absolute) and {distribution: "
                 "uniform, half_width: 15 %} (uniform on ±half_width)")
         return self
 

@@ -201,6 +201,9 @@ def run_case(path: Path | str, index: int, seed: int | None = None,
     loaded: LoadedYaml = analysis.source
     six = run_six_steps(spec, loaded, model)
     title = f"{analysis.spec.analysis} — campaign case {index} (seed {plan.seed})"
+    if index >= plan.default_runs:  # runs are drawn by index: any index is a run of some size
+        title += (f", beyond the file's {plan.default_runs} runs: the run a campaign of "
+                  f"--runs {index + 1} or more flies")
     if plan.has_profiles:
         profile = int(shown[PROFILE_INPUT])
         title += f", wind profile {profile}: {plan.profile_names[profile]}"

@@ -93,6 +93,21 @@ def test_case_rerun_agrees_with_the_campaign(tmp_path: Path) -> None:
         assert "vehicle.mu_alpha ×" in inputs and "wind.factor" in inputs
 
 
+def test_a_case_beyond_the_file_s_runs_says_which_run_it_is(tmp_path: Path) -> None:
+    """Runs are drawn by index, so ``--case`` past the file's ``runs`` is the run a longer
+    campaign flies (the same inputs as ``evaluate_samples`` there): said in the title."""
+    path = campaign_file(tmp_path)
+    plan = campaign_plan(path)
+    index = plan.default_runs + 5
+    analysis, inputs = run_case(path, index)
+    assert (f"beyond the file's {plan.default_runs} runs: the run a campaign of --runs "
+            f"{index + 1} or more flies") in analysis.title
+    assert "beyond" not in run_case(path, plan.default_runs - 1)[0].title
+    _, drawn = evaluate_samples(plan, index, index + 1)
+    assert inputs["wind.factor"] == pytest.approx(float(drawn.shown["wind.factor"][0]),
+                                                  rel=1e-12)
+
+
 def test_zero_spread_reproduces_the_six_steps(tmp_path: Path) -> None:
     from reqtool.analyze import run_analysis
 

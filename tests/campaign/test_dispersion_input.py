@@ -137,6 +137,9 @@ def test_the_error_for_a_wrong_spread_key_lists_the_valid_forms(cli: Any,
     message, _ = _error(cli, path)
     assert "a normal dispersion takes 'std'" in message
     assert "distribution: uniform, half_width: 15 %" in message and "{std: 10 %}" in message
+    assert ("{std: 10 %} or {distribution: normal, std: 2 m/s} (normal, σ relative or "
+            "absolute) and {distribution: uniform, half_width: 15 %}") in message
+    assert message.count("{") == message.count("}")
 
 
 def test_rate_limit_is_dispersible_and_the_case_keeps_units(cli: Any, tmp_path: Path) -> None:
