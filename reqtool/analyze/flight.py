@@ -245,8 +245,9 @@ def build_flight(spec: AnalysisSpec, loaded: LoadedYaml, base_dir: Path) -> Flig
 
 
 def table_notes(spec: AnalysisSpec, loaded: LoadedYaml, model: FlightModel) -> list[str]:
-    """Located warnings where the flight leaves a table: the vehicle and gain tables' and
-    the wind table's end rows are held outside them (np.interp), which the output says."""
+    """Located warnings where the flight leaves a table (the vehicle, gain, pitch-program,
+    altitude and wind tables' end rows are held outside them, np.interp), and where the
+    transport delay is not a whole number of steps (it is flown rounded to one)."""
     notes: list[str] = []
     start, end = float(model.times[0]), float(model.times[-1])
 
@@ -255,7 +256,11 @@ def table_notes(spec: AnalysisSpec, loaded: LoadedYaml, model: FlightModel) -> l
         return f"{loaded.file}:{position.line}:{position.column}" if position else loaded.file
 
     tables: list[tuple[str, tuple[str | int, ...], list[float]]] = [
-        ("vehicle.table", ("vehicle", "table"), [r.t.value for r in spec.vehicle.table])]
+        ("vehicle.table", ("vehicle", "table"), [r.t.value for r in spec.vehicle.table]),
+        ("trajectory.pitch_program", ("trajectory", "pitch_program"),
+         [p.t.value for p in spec.trajectory.pitch_program]),
+        ("trajectory.altitude", ("trajectory", "altitude"),
+         [p.t.value for p in spec.trajectory.altitude])]
     if spec.controller.gains is not None:
         tables.append(("controller.gains", ("controller", "gains"),
                        [g.t.value for g in spec.controller.gains]))
@@ -273,6 +278,14 @@ def table_notes(spec: AnalysisSpec, loaded: LoadedYaml, model: FlightModel) -> l
             notes.append(f"{where(('wind', 'profile'))}: the wind table covers "
                          f"{first:g}-{last:g} {unit} of {wind.axis}, the flight "
                          f"{low:.6g}-{high:.6g} {unit}: its end speeds are held outside")
+    delay = spec.actuator.delay
+    if delay is not None and delay.value > 0:
+        flown = model.delay_steps * model.dt
+        if not math.isclose(flown, delay.value, rel_tol=1e-9, abs_tol=1e-12):
+            notes.append(f"{where(('actuator', 'delay'))}: the delay {delay.value:g} s is "
+                         f"flown as {model.delay_steps} steps of {model.dt:g} s = {flown:g} s "
+                         "(a whole number of steps); a step that divides the delay flies it "
+                         "exactly")
     return notes
 
 

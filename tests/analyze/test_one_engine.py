@@ -271,6 +271,27 @@ def test_a_window_past_the_vehicle_table_is_a_located_note(tmp_path: Path) -> No
     assert not load_analysis(write_variant(tmp_path, vls1_data())).model.notes
 
 
+def test_a_window_past_the_trajectory_tables_and_a_rounded_delay_are_notes(
+        tmp_path: Path) -> None:
+    """The pitch program and the altitude table are held past their ends like the others,
+    and a delay that is not a whole number of steps is flown rounded: both said, located."""
+    data = vls1_data()
+    ends = {float(str(p["t"]).split()[0]) for p in data["trajectory"]["pitch_program"]}
+    data["trajectory"]["pitch_program"] = [p for p in data["trajectory"]["pitch_program"]
+                                           if float(str(p["t"]).split()[0]) < max(ends)]
+    data["actuator"]["delay"] = "24 ms"
+    path = write_variant(tmp_path, data)
+    notes = load_analysis(path).model.notes
+    assert any(note.startswith(f"{path}:") and "trajectory.pitch_program covers" in note
+               and "held" in note for note in notes), notes
+    delay = [note for note in notes if "delay" in note]
+    assert len(delay) == 1 and "the delay 0.024 s is flown as 2 steps of 0.01 s = 0.02 s" in \
+        delay[0], notes
+    data["actuator"]["delay"] = "20 ms"
+    assert not any("delay" in note for note in load_analysis(write_variant(
+        tmp_path, data, "whole.yaml")).model.notes)
+
+
 def test_ideal_actuator_rate_limit_against_solve_ivp(tmp_path: Path) -> None:
     """The ideal actuator's rate limit (tracking/ramp switched at step boundaries) against
     solve_ivp (LSODA, rtol 1e-8) on a rate-limited 300 Hz lag, the ideal actuator's limit:
