@@ -280,12 +280,12 @@ def table_notes(spec: AnalysisSpec, loaded: LoadedYaml, model: FlightModel) -> l
                          f"{low:.6g}-{high:.6g} {unit}: its end speeds are held outside")
     delay = spec.actuator.delay
     if delay is not None and delay.value > 0:
-        flown = model.delay_steps * model.dt
-        if not math.isclose(flown, delay.value, rel_tol=1e-9, abs_tol=1e-12):
+        flown_delay = model.delay_steps * model.dt
+        if not math.isclose(flown_delay, delay.value, rel_tol=1e-9, abs_tol=1e-12):
             notes.append(f"{where(('actuator', 'delay'))}: the delay {delay.value:g} s is "
-                         f"flown as {model.delay_steps} steps of {model.dt:g} s = {flown:g} s "
-                         "(a whole number of steps); a step that divides the delay flies it "
-                         "exactly")
+                         f"flown as {model.delay_steps} steps of {model.dt:g} s = "
+                         f"{flown_delay:g} s (a whole number of steps); a step that divides "
+                         "the delay flies it exactly")
     return notes
 
 

@@ -26,11 +26,12 @@ _PACKAGE = Path(__file__).resolve().parent.parent
 KERNEL_PACKAGES = ("physics", "campaign")
 
 
-def source_key(package: Path = _PACKAGE) -> str:
-    """12 hex digits of a hash of the names and bytes of every ``.py`` file of the kernel
-    subpackages of ``package``; any change to any of them gives a new key."""
+def source_key(package: Path = _PACKAGE, subpackages: tuple[str, ...] = KERNEL_PACKAGES) -> str:
+    """12 hex digits of a hash of the names and bytes of every ``.py`` file of
+    ``subpackages`` (default: the kernel's) of ``package``; any change to any of them gives a
+    new key."""
     digest = hashlib.sha256()
-    for sub in KERNEL_PACKAGES:
+    for sub in subpackages:
         for path in sorted((package / sub).glob("*.py")):
             digest.update(f"{sub}/{path.name}\0".encode())
             digest.update(path.read_bytes())

@@ -14,6 +14,7 @@ fingerprint changed.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 from dataclasses import dataclass, field
@@ -23,6 +24,7 @@ from typing import Any
 from reqtool import __version__
 from reqtool.atomic_write import write_atomic
 from reqtool.load.diagnostics import SourceError
+from reqtool.physics.jit_cache import source_key
 from reqtool.verify.baseline import DISPERSIONS, file_fingerprint, input_label
 from reqtool.verify.campaign_results import CampaignRecord, campaign_record
 
@@ -137,13 +139,13 @@ class AnalysisCache:
     # ----------------------------------------------------------------------------- files
 
     def _path(self, kind: str, key: str, digests: list[str]) -> Path:
-        digest = hashlib.sha256(f"{__version__}\0{kind}\0{key}".encode())
+        digest = hashlib.sha256(f"{code_version()}\0{kind}\0{key}".encode())
         for part in digests:
             digest.update(f"\0{part}".encode())
         return self.cache_dir / f"{kind}-{digest.hexdigest()[:32]}.json"
 
     def analysis_path(self, path: Path, key: str) -> Path:
-        """Named by reqtool's version, the file's name and its six-step data."""
+        """Named by reqtool's code (``code_version``), the file's name and its six-step data."""
         return self._path("analysis", key, [self.data_fingerprints(path)[0]])
 
     def campaign_path(self, key: str, inputs: dict[str, str]) -> Path:
@@ -179,7 +181,7 @@ class AnalysisCache:
         return record
 
     def store_analysis(self, path: Path, record: AnalysisRecord) -> None:
-        payload = {"reqtool": __version__, "file": record.file, "title": record.title,
+        payload = {"reqtool": code_version(), "file": record.file, "title": record.title,
                    "fingerprint": record.fingerprint, "inputs": record.inputs,
                    "steps": record.steps, "plots": record.plots}
         write_atomic(self.analysis_path(path, record.file),
@@ -189,7 +191,7 @@ class AnalysisCache:
     def _remember(self, key: str, kind: str, inputs: dict[str, str], *, plots: bool = True
                   ) -> None:
         latest = self.read(self._latest_path(key)) or {}
-        latest["reqtool"] = __version__
+        latest["reqtool"] = code_version()
         latest[kind] = {"inputs": inputs, "plots": plots}
         write_atomic(self._latest_path(key), json.dumps(latest, sort_keys=True) + "\n")
 
@@ -205,8 +207,9 @@ class AnalysisCache:
         latest = self.read(self._latest_path(key))
         if latest is None or not isinstance(latest.get(kind), dict):
             return ["no cached result"]
-        if latest.get("reqtool") != __version__:
-            return [f"reqtool changed ({latest.get('reqtool')} -> {__version__})"]
+        if latest.get("reqtool") != code_version():
+            return [f"reqtool's analysis code changed ({latest.get('reqtool')} -> "
+                    f"{code_version()})"]
         before = latest[kind].get("inputs", {})
         reasons = [f"{input_label(name)} changed" for name, digest in sorted(inputs.items())
                    if name in before and before[name] != digest]
@@ -217,6 +220,18 @@ class AnalysisCache:
         if not reasons and plots and not latest[kind].get("plots", True):
             reasons.append("the cached result has no plots (it was computed with --no-plots)")
         return reasons or ["the cached result is missing or unreadable"]
+
+
+# The subpackages whose code computes what the cache holds: a change to any of them (an
+# upgrade, or an edit of an editable install) recomputes, never serves an old result, even
+# when the version number stayed the same.
+RESULT_PACKAGES = ("load", "analyze", "physics", "campaign")
+
+
+@functools.lru_cache(maxsize=1)
+def code_version() -> str:
+    """reqtool's version and a hash of the sources of ``RESULT_PACKAGES``."""
+    return f"{__version__}+{source_key(subpackages=RESULT_PACKAGES)}"
 
 
 def project_cache(path: Path) -> tuple[AnalysisCache, str, Any] | None:

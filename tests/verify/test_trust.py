@@ -172,6 +172,36 @@ def test_dispersions_turn_only_campaign_links_suspect(project: Path, cli: Cli,
     assert "re-ran campaign analyses/vls1.yaml: analyses/vls1.yaml changed" in out
 
 
+def test_a_change_of_reqtool_s_analysis_code_recomputes_and_says_so(
+        project: Path, cli: Cli, monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
+    """Cached results are keyed by reqtool's code as well as by the inputs, so an upgrade
+    (or an edit of an editable install) that keeps the version number never serves a result
+    the old code computed; the key covers the analysis sources, not only the version."""
+    from reqtool.physics import jit_cache
+    from reqtool.verify import analysis_cache
+
+    package = Path(jit_cache.__file__).resolve().parent.parent
+    copy = tmp_path / "reqtool"
+    for sub in analysis_cache.RESULT_PACKAGES:
+        shutil.copytree(package / sub, copy / sub)
+    key = jit_cache.source_key(copy, analysis_cache.RESULT_PACKAGES)
+    six_steps = copy / "analyze" / "six_steps.py"
+    six_steps.write_text(six_steps.read_text(encoding="utf-8") + "# changed\n",
+                         encoding="utf-8")
+    assert jit_cache.source_key(copy, analysis_cache.RESULT_PACKAGES) != key
+    assert analysis_cache.code_version().endswith(
+        "+" + jit_cache.source_key(package, analysis_cache.RESULT_PACKAGES))
+    monkeypatch.chdir(project)
+    cli("verify", "--no-plots")
+    _, out, _ = cli("verify", "--no-plots")
+    assert "analyses: 0 run, 1 from cache" in out
+    before = analysis_cache.code_version()
+    monkeypatch.setattr(analysis_cache, "code_version", lambda: before + "-next")
+    _, out, _ = cli("verify", "--no-plots")
+    assert ("re-ran analysis analyses/vls1.yaml: reqtool's analysis code changed "
+            f"({before} -> {before}-next)") in out
+
+
 def test_verify_after_analyze_runs_nothing(project: Path, cli: Cli,
                                            monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.chdir(project)
