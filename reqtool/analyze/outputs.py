@@ -68,17 +68,22 @@ _STATUS = {pl.STATUS_OK: "ok", pl.STATUS_LOST_CONTROL: "lost_control",
 
 def steps_table(result: AnalysisResult) -> str:
     s = result.steps
-    held = "control holds" if s.wind_control_holds else "CONTROL LOST"
 
     def n(value: float | None, digits: int = 3) -> str:
         return "—" if value is None else format_number(value, digits)
 
-
+    flown = f"flown with saturation ±{n(s.beta_max_deg)}°"
+    if s.rate_limit_deg_s is not None:
+        flown += f" and rate limit {n(s.rate_limit_deg_s)} °/s"
+    error = (f"max attitude error {n(s.wind_max_attitude_error_deg)}°, limit "
+             f"{n(s.attitude_error_limit_deg)}°")
+    held = (f"control holds ({error})" if s.wind_control_holds else
+            f"CONTROL LOST at t = {n(s.wind_loss_of_control_time_s, 4)} s ({error})")
     rows = [
         ("1", "max nozzle deflection, no wind", f"{n(s.nominal_max_deflection_deg)}°"),
-        ("2", f"max nozzle deflection, wind × {n(s.wind_factor)}",
-         f"{n(s.wind_max_deflection_deg)}° ({held}, max attitude error "
-         f"{n(s.wind_max_attitude_error_deg)}°)"),
+        ("2", f"max nozzle deflection, wind × {n(s.wind_factor)}, no saturation",
+         f"{n(s.wind_max_deflection_deg)}°"),
+        ("2", flown, held),
         ("3", "nozzle saturation β_max", f"±{n(s.beta_max_deg)}°"),
         ("4", "wind factor at which max |β| reaches β_max",
          f"{n(s.critical_wind_factor, 4)} (± {n(s.factor_resolution)})"

@@ -1,7 +1,10 @@
 """The six steps of the paper's Section 4, automated.
 
-1. simulate without wind: max |β|;  2. with the wind (factor of the file): max |β| and
-whether control holds;  3. apply the saturation β_max;  4. the critical wind factor: the
+1. simulate without wind: max |β|;  2. with the wind (factor of the file): max |β| (the
+demand, flown without saturation as the paper's step 2 reports it) and whether control
+holds, judged on the flight with saturation and the rate limit when one is given (the
+loss-of-control definition of step 4; the campaign flies the same), with that flight's max
+attitude error;  3. apply the saturation β_max;  4. the critical wind factor: the
 smallest factor at which the nozzle angle flown without saturation reaches β_max (exactly,
 from the superposition of the flights at factor 0 and 1, ``superposition.superpose``, as the
 campaign does), and, by a coarse scan and bisection to
@@ -9,9 +12,10 @@ the stated resolution, the factor at which control is lost (|θ - θ_ref| above 
 limit, flown with saturation and the rate limit when one is given);  5. max |dβ/dt| at the
 critical factor: the minimum required slew rate ω_SR;  6. the design point
 D_P = B_w,min = ω_SR / (2π β_max) (Eq. 16), then with the margins. With a rate limit in the
-file the critical factor is also found flown with it. Steps 1-2 run without saturation (the
-paper introduces it in step 3) but with the rate limit. A factor that is not reached up to
-the search's maximum is a result (None, with the reason), not an error.
+file the critical factor is also found flown with it. The max |β| of steps 1-2 is flown
+without saturation (the paper introduces it in step 3) but with the rate limit. A factor
+that is not reached up to the search's maximum is a result (None, with the reason), not an
+error.
 """
 
 from __future__ import annotations
@@ -43,8 +47,10 @@ class StepResults:
     nominal_max_attitude_error_deg: float
     wind_factor: float
     wind_max_deflection_deg: float
-    wind_max_attitude_error_deg: float
-    wind_control_holds: bool
+    wind_max_attitude_error_deg: float  # flown with saturation (and the rate limit)
+    wind_control_holds: bool  # the same flight: |θ - θ_ref| never above the limit
+    wind_loss_of_control_time_s: float | None  # that flight's end when control is lost
+    attitude_error_limit_deg: float
     beta_max_deg: float
     wind_saturated_max_deflection_deg: float
     critical_wind_factor: float | None  # None: above the search's maximum (see the reason)
@@ -197,8 +203,10 @@ def run_six_steps(spec: AnalysisSpec, loaded: LoadedYaml, model: FlightModel) ->
         nominal_max_attitude_error_deg=nominal.max_error_deg,
         wind_factor=factor,
         wind_max_deflection_deg=windy.max_beta_deg,
-        wind_max_attitude_error_deg=windy.max_error_deg,
-        wind_control_holds=not windy.lost_control,
+        wind_max_attitude_error_deg=saturated.max_error_deg,
+        wind_control_holds=not saturated.lost_control,
+        wind_loss_of_control_time_s=saturated.end_time if saturated.lost_control else None,
+        attitude_error_limit_deg=model.error_limit * 180.0 / math.pi,
         beta_max_deg=beta_max,
         wind_saturated_max_deflection_deg=saturated.max_beta_deg,
         critical_wind_factor=critical,
