@@ -41,7 +41,9 @@ def result_json(result: AnalysisResult, files: list[str]) -> dict[str, Any]:
         name: {"wind_factor": run.wind_factor, "status": _STATUS[run.status],
                "end_time_s": run.end_time, "max_deflection_deg": run.max_beta_deg,
                "max_attitude_error_deg": run.max_error_deg,
-               "max_slew_rate_deg_s": run.max_rate_deg_s}
+               "max_slew_rate_deg_s": run.max_rate_deg_s,
+               # the β_max it was flown with; None: without saturation (steps 1-2's demand)
+               "saturation_deg": run.beta_max_deg if math.isfinite(run.beta_max_deg) else None}
         for name, run in result.runs.items()
     }
     data = {"file": result.file, "analysis": result.title, "fingerprint": result.fingerprint,

@@ -73,9 +73,14 @@ def test_above_the_loss_factor_step_2_says_control_is_lost(tmp_path: Path) -> No
     assert "flown with saturation ±3°" in verdict and "rate limit" not in verdict
     assert "CONTROL LOST at t = " in verdict and "limit 5°" in verdict
     assert "control holds" not in verdict
-    steps = result_json(result, [])["steps"]
-    assert steps["wind_control_holds"] is False
-    assert steps["wind_max_attitude_error_deg"] == saturated.max_error_deg
+    data = result_json(result, [])
+    assert data["steps"]["wind_control_holds"] is False
+    assert data["steps"]["wind_max_attitude_error_deg"] == saturated.max_error_deg
+    # the recorded "wind" run is the unsaturated demand, and its JSON entry says so
+    assert data["runs"]["wind"]["saturation_deg"] is None
+    assert data["runs"]["wind"]["status"] == "ok"
+    assert data["runs"]["loss"]["saturation_deg"] == pytest.approx(3.0, rel=1e-12)
+    assert data["runs"]["loss"]["status"] == "lost_control"
 
 
 def test_below_the_loss_factor_control_holds_with_the_saturated_error(tmp_path: Path) -> None:
