@@ -167,12 +167,15 @@ def evaluate_chunk(plan: CampaignPlan, index: int, start: int, stop: int) -> Chu
         "critical_wind_factor": np.where(np.isfinite(critical), critical, np.nan),
         "max_attitude_error_deg": flown * results[:, ck.R_FLOWN_ERROR] / DEG,
     }
+    lost = status == pl.STATUS_LOST_CONTROL
     flags = {
-        "lost_control": status == pl.STATUS_LOST_CONTROL,
+        "lost_control": lost,
         "saturated": ~failed & (results[:, ck.R_FLOWN_MAX_BETA]
                                 >= inputs.beta_maxes * (1 - 1e-9)),
         "blew_up": failed,
-        "no_critical_factor": ~failed & ~np.isfinite(critical),
+        # inf: none up to the search's maximum (NaN: a run without values, counted above)
+        "no_critical_factor": np.isposinf(critical),
+        "lost_control_without_wind": lost & np.isnan(critical),
     }
     stats = CampaignStats()
     stats.add(start, metrics, flags, inputs.shown,

@@ -21,7 +21,13 @@ so they are always the superposition's, exact. ``critical_by_search`` gives the 
 factor flown with the rate limit (the six steps' "with the rate limit" line) by the six
 steps' bracketing search (``factor_search.first_crossings``), for any batch of samples.
 
-A pair that blows up (a step too coarse for a dispersed sample) makes the sample a
+A critical factor above the search's maximum (``criteria.wind_factor_search.max``) is
+``inf``, "none up to the maximum", without ω_SR, as the six steps report it (their ``min``
+starts only the bracketing searches; the superposition's critical factor ignores it in
+both). A sample whose flight at factor 0 already leaves the attitude-error limit has lost
+control without wind (an unstable loop, e.g. a delay past the loop's delay margin): it is
+a ``STATUS_LOST_CONTROL`` with no value (NaN, ``R_LINEAR_OK`` 0), so none enters a metric.
+A pair that blows up otherwise (a step too coarse for a dispersed sample) makes the sample a
 ``STATUS_BLOW_UP``: it is counted and none of its values is used.
 """
 
@@ -194,20 +200,28 @@ def evaluate(s: Samples) -> FloatArray:
     results = np.full((n, N_RESULTS), math.nan)
     pair_ok, sup = superposed_pairs(s)
     limits = s.rate_limits
+    # Control lost without wind (an unstable loop: the factor-0 flight leaves the limit; it
+    # does so long before a physical divergence reaches the blow-up bound, so even a pair
+    # that later blew up): a loss of control, and no value of it means anything.
+    unstable = sup[:, sp.P_NO_WIND_ERROR] > s.error_limit
+    stable = ~unstable
     results[:, R_STATUS] = pl.STATUS_OK
-    results[:, R_CRITICAL] = sup[:, sp.P_CRITICAL]
-    results[:, R_REQUIRED_RATE] = sup[:, sp.P_CRITICAL_RATE]
+    # The six steps' meaning: a critical factor beyond the search's maximum is "none up to
+    # the maximum" (inf here; no ω_SR either).
+    beyond = sup[:, sp.P_CRITICAL] > s.search[1]
+    results[:, R_CRITICAL] = np.where(beyond, _INF, sup[:, sp.P_CRITICAL])
+    results[:, R_REQUIRED_RATE] = np.where(beyond, math.nan, sup[:, sp.P_CRITICAL_RATE])
     results[:, R_MAX_BETA] = sup[:, sp.P_DEMAND]
     quiet_fs = sup[:, sp.P_ACTUATOR_RATE] <= limits
-    linear_fs = (pair_ok & quiet_fs
+    linear_fs = (pair_ok & stable & quiet_fs
                  & (sup[:, sp.P_DEMAND] < s.beta_maxes * (1 - SATURATION_TOLERANCE))
                  & (sup[:, sp.P_ERROR] <= s.error_limit))
     results[:, R_LINEAR_OK] = linear_fs
     results[linear_fs, R_FLOWN_MAX_BETA] = sup[linear_fs, sp.P_DEMAND]
     results[linear_fs, R_FLOWN_RATE] = sup[linear_fs, sp.P_RATE]
     results[linear_fs, R_FLOWN_ERROR] = sup[linear_fs, sp.P_ERROR]
-    blew = ~pair_ok
-    flown = np.flatnonzero(pair_ok & ~linear_fs)
+    blew = ~pair_ok & stable
+    flown = np.flatnonzero(pair_ok & stable & ~linear_fs)
     summary = fly_samples(s, flown, s.wind_factors[flown], s.beta_maxes[flown],
                           limits[flown])
     results[flown, R_STATUS] = summary[:, li.S_STATUS]
@@ -215,12 +229,14 @@ def evaluate(s: Samples) -> FloatArray:
     results[flown, R_FLOWN_RATE] = summary[:, li.S_MAX_RATE]
     results[flown, R_FLOWN_ERROR] = summary[:, li.S_MAX_ERROR]
     blew[flown] |= summary[:, li.S_STATUS] == pl.STATUS_BLOW_UP
-    demand = np.flatnonzero(pair_ok & ~quiet_fs)  # the rate limit acts at f_s
+    demand = np.flatnonzero(pair_ok & stable & ~quiet_fs)  # the rate limit acts at f_s
     summary = fly_samples(s, demand, s.wind_factors[demand], np.full(demand.size, _INF),
                           limits[demand])
     results[demand, R_MAX_BETA] = summary[:, li.S_MAX_BETA]
     blew[demand] |= summary[:, li.S_STATUS] == pl.STATUS_BLOW_UP
     results[blew, R_STATUS] = pl.STATUS_BLOW_UP
-    for column in range(1, N_RESULTS - 1):  # a blown-up sample contributes no value
-        results[blew, column] = math.nan
+    results[unstable, R_STATUS] = pl.STATUS_LOST_CONTROL
+    void = blew | unstable
+    for column in range(1, N_RESULTS - 1):  # a blown-up or unstable sample: no value
+        results[void, column] = math.nan
     return results

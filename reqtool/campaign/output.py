@@ -64,8 +64,24 @@ def _profile_lines(profiles: list[dict[str, Any]]) -> list[str]:
     return lines
 
 
+def _without_value(undefined: int, name: str, s: dict[str, Any], search_max: float) -> str:
+    """'N runs without a value', with why for the counted reasons."""
+    counters = s["counters"]
+    why = []
+    if name in ("critical_wind_factor", "required_slew_rate_deg_s") and counters[
+            "no_critical_factor"]:
+        why.append(f"{counters['no_critical_factor']} with no critical factor up to the "
+                   f"search's maximum {search_max:g}")
+    if counters["lost_control_without_wind"]:
+        why.append(f"{counters['lost_control_without_wind']} lost control without wind")
+    if counters["blew_up"]:
+        why.append(f"{counters['blew_up']} blew up")
+    return f"{undefined} runs without a value" + (": " + ", ".join(why) if why else "")
+
+
 def text_report(result: CampaignResult) -> str:
     s = result.summary()
+    search_max = result.plan.model.search[1]
     state = "complete" if s["complete"] else (
         f"INTERRUPTED: partial statistics of {s['runs_done']} of {s['runs_requested']} runs")
     lines = [f"{s['analysis']}  ({s['file']})",
@@ -74,7 +90,8 @@ def text_report(result: CampaignResult) -> str:
     for name, (label, unit, levels) in SHOWN.items():
         metric = s["metrics"][name]
         if not metric["count"]:
-            lines.append(f"  {label}: no values")
+            why = _without_value(metric["undefined"], name, s, search_max)
+            lines.append(f"  {label}: no values ({why})")
             continue
         cells = []
         for level in levels:
@@ -84,7 +101,7 @@ def text_report(result: CampaignResult) -> str:
         lines.append(f"  {label}")
         lines.append("      " + "   ".join(cells))
         if metric["undefined"]:
-            lines.append(f"      ({metric['undefined']} runs without a value)")
+            lines.append(f"      ({_without_value(metric['undefined'], name, s, search_max)})")
     lines.append("")
     for name in ("lost_control", "saturated"):
         p = s["probabilities"][name]
@@ -93,6 +110,10 @@ def text_report(result: CampaignResult) -> str:
             continue
         lines.append(f"  P({what}) = {_n(100 * p['probability'])} % ({p['count']} of "
                      f"{p['runs']}; 95 % CI {_n(100 * p['ci_low'])}–{_n(100 * p['ci_high'])} %)")
+        unstable = s["counters"]["lost_control_without_wind"]
+        if name == "lost_control" and unstable:
+            lines.append(f"      of which {unstable} lost control without wind (an unstable "
+                         "loop: no value of theirs enters a metric)")
     if s["counters"]["blew_up"]:
         lines.append(f"  numerical failures (blow-up): {s['counters']['blew_up']}")
     if "wind_profiles" in s:

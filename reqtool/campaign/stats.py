@@ -178,7 +178,10 @@ METRICS: dict[str, tuple[bool, str]] = {
                                     "not of the run's own wind)"),
     "max_attitude_error_deg": (True, "max |θ - θ_ref| flown at the run's wind factor"),
 }
-COUNTERS = ("lost_control", "saturated", "blew_up", "no_critical_factor")
+# lost_control_without_wind: the unstable loops among lost_control (their values enter no
+# metric); no_critical_factor: the runs whose critical factor is above the search's maximum.
+COUNTERS = ("lost_control", "saturated", "blew_up", "no_critical_factor",
+            "lost_control_without_wind")
 
 
 def _metric_summary(name: str, sketch: Sketch) -> dict[str, Any]:

@@ -13,6 +13,8 @@ compact trace). The six steps and the campaign both read their critical factor a
   reaches β_max somewhere, min over t of (±β_max - β_0)/(β_1 - β_0) on the side β moves to;
 * ω_SR: max |dβ/dt| (backward differences over steps) of the nozzle angle at f*;
 * at a given factor f_s: max |β| (the demand), max |dβ/dt|, max |θ - θ_ref|;
+* max |θ - θ_ref| of the flight at factor 0 itself: above the loss-of-control limit, control
+  is lost without wind (an unstable loop), and no wind factor means anything;
 * whether a rate limit R would act anywhere for f in [0, F]: the actuator rate
   r_0(t) + f·(r_1(t) - r_0(t)) is affine in f, so its max over t of |·| is convex in f and
   its largest value on [0, F] is at an end, max(A(0), A(F)) (checked at step boundaries).
@@ -29,8 +31,8 @@ from reqtool.physics.pitch_loop import FloatArray
 
 # Columns of ``superpose``'s result.
 (P_CRITICAL, P_CRITICAL_RATE, P_CRITICAL_ACTUATOR_RATE, P_DEMAND, P_RATE, P_ERROR,
- P_ACTUATOR_RATE) = range(7)
-N_SUPERPOSED = 7
+ P_ACTUATOR_RATE, P_NO_WIND_ERROR) = range(8)
+N_SUPERPOSED = 8
 
 
 @njit(cache=True, error_model="numpy")
@@ -40,7 +42,8 @@ def superpose(trace: FloatArray, last: int, dt: float, beta_max: float, factor: 
     without rate limit) write into ``out`` (N_SUPERPOSED): the critical factor f* (``inf``
     if β never moves towards β_max, 0 if β_0 already reaches it), max |dβ/dt| at f* (NaN
     without f*), max |actuator rate| for f in [0, f*], and at ``factor`` the max |β|, max
-    |dβ/dt|, max |θ - θ_ref| and max |actuator rate| for f in [0, factor]."""
+    |dβ/dt|, max |θ - θ_ref| and max |actuator rate| for f in [0, factor], and max
+    |θ - θ_ref| at factor 0 (no wind; non-finite values of a blown-up step skipped)."""
     critical = math.inf
     for k in range(last + 1):
         b0 = trace[k, 0, TRACE_BETA]
@@ -59,6 +62,7 @@ def superpose(trace: FloatArray, last: int, dt: float, beta_max: float, factor: 
     has_critical = math.isfinite(critical)
     demand = 0.0
     error_max = 0.0
+    error_0 = 0.0
     rate_fs = 0.0
     rate_critical = 0.0 if has_critical else math.nan
     act_0 = 0.0
@@ -70,6 +74,8 @@ def superpose(trace: FloatArray, last: int, dt: float, beta_max: float, factor: 
         beta = b0 + factor * bw
         demand = max(demand, abs(beta))
         e0 = trace[k, 0, TRACE_ERROR]
+        if math.isfinite(e0) and abs(e0) > error_0:
+            error_0 = abs(e0)
         error_max = max(error_max, abs(e0 + factor * (trace[k, 1, TRACE_ERROR] - e0)))
         r0 = trace[k, 0, TRACE_RATE]
         rw = trace[k, 1, TRACE_RATE] - r0
@@ -91,3 +97,4 @@ def superpose(trace: FloatArray, last: int, dt: float, beta_max: float, factor: 
     out[P_RATE] = rate_fs
     out[P_ERROR] = error_max
     out[P_ACTUATOR_RATE] = max(act_0, act_fs)
+    out[P_NO_WIND_ERROR] = error_0
