@@ -1,0 +1,237 @@
+"""What the campaign counts and what enters its statistics, meaning what ``reqtool analyze``
+means: a critical factor beyond ``criteria.wind_factor_search.max`` is "none up to the
+maximum", never a value; a loop that loses control without wind (unstable, e.g. an actuator
+delay past the loop's delay margin) is a loss of control whose values enter no metric, and
+not a numerical blow-up."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from reqtool.analyze import load_analysis
+from reqtool.analyze.six_steps import run_six_steps
+from reqtool.campaign import kernel as ck
+from reqtool.campaign.output import json_text, text_report
+from reqtool.campaign.runner import (
+    CampaignPlan,
+    campaign_plan,
+    case_model,
+    evaluate_samples,
+    run_campaign,
+)
+from reqtool.physics import loop_integrator as li
+from reqtool.physics import pitch_loop as pl
+from reqtool.physics import superposition as sp
+from tests.analyze.helpers import vls1_data, write_variant
+
+DEG = math.pi / 180
+RUNS = 120
+DISPERSIONS: dict[str, Any] = {
+    "runs": RUNS, "seed": 3,
+    "vehicle": {"mu_alpha": {"std": "10 %"},
+                "Z_alpha": {"distribution": "uniform", "half_width": "20 %"}},
+    "controller": {"K_p": {"std": "3 %"}},
+    "wind": {"factor": {"std": 0.3}},
+}
+DELAYED = {**DISPERSIONS,
+           "actuator": {"delay": {"distribution": "uniform", "half_width": "80 %"}}}
+
+
+def _file(tmp_path: Path, name: str, dispersions: dict[str, Any] = DISPERSIONS,
+          beta_max: str | None = None, search_max: float | None = None,
+          delay: str | None = None) -> Path:
+    data = vls1_data()
+    data["dispersions"] = dispersions
+    if beta_max is not None:
+        data["actuator"]["beta_max"] = beta_max
+    if search_max is not None:
+        data["criteria"]["wind_factor_search"]["max"] = search_max
+    if delay is not None:
+        data["actuator"]["delay"] = delay
+    return write_variant(tmp_path, data, name)
+
+
+def _summary(plan: CampaignPlan) -> dict[str, Any]:
+    summary: dict[str, Any] = json.loads(json_text(run_campaign(plan, RUNS, 50),
+                                                   include_timing=False))
+    return summary
+
+
+# --- the search's maximum ---------------------------------------------------------------
+
+def test_beta_max_30_deg_has_no_critical_factor_up_to_the_search_maximum(
+        tmp_path: Path) -> None:
+    """analyze: "critical factor > 10" (None); the campaign: every run counted in
+    no_critical_factor, no critical factor and no ω_SR value (the old code reported
+    critical factor ≈ 44 and ω_SR ≈ 26 °/s)."""
+    path = _file(tmp_path, "beta30.yaml", beta_max="30 deg")
+    analysis = load_analysis(path)
+    steps = run_six_steps(analysis.spec, analysis.source, analysis.model).steps
+    assert steps.critical_wind_factor is None and steps.required_slew_rate_deg_s is None
+    assert "critical factor > 10" in (steps.critical_wind_factor_reason or "")
+    plan = campaign_plan(path)
+    summary = _summary(plan)
+    assert summary["counters"]["no_critical_factor"] == RUNS
+    for name in ("critical_wind_factor", "required_slew_rate_deg_s"):
+        metric = summary["metrics"][name]
+        assert metric["count"] == 0 and metric["undefined"] == RUNS
+        assert metric["worst"] == []
+    # the other metrics are unaffected: every run has its max |β| and error
+    assert summary["metrics"]["max_deflection_deg"]["count"] == RUNS
+    text = text_report(run_campaign(plan, RUNS, 50))
+    assert ("critical wind factor (multiple of the design wind): no values (120 runs "
+            "without a value: 120 with no critical factor up to the search's maximum 10)"
+            ) in text
+
+
+@pytest.mark.parametrize("top", [3.0, 4.3])
+def test_a_lower_search_max_makes_exactly_the_runs_above_it_have_no_critical_factor(
+        tmp_path: Path, top: float) -> None:
+    """Same seed, same samples: with max 3 (or 4.3) the runs whose critical factor (max 10)
+    is above it have none (inf, no ω_SR), the others keep theirs bit for bit; no percentile
+    and no worst case is above it (the old code reported p50 4.27 with max 3)."""
+    wide = campaign_plan(_file(tmp_path, "max10.yaml"))
+    narrow = campaign_plan(_file(tmp_path, "max3.yaml", search_max=top))
+    base, _ = evaluate_samples(wide, 0, RUNS)
+    cut, _ = evaluate_samples(narrow, 0, RUNS)
+    critical = base[:, ck.R_CRITICAL]
+    above = critical > top
+    assert above.sum() > (RUNS - 1 if top == 3 else 10) and np.isfinite(critical).all()
+    assert top == 3 or (~above).sum() > 10
+    assert np.all(np.isposinf(cut[above, ck.R_CRITICAL]))
+    assert np.all(np.isnan(cut[above, ck.R_REQUIRED_RATE]))
+    assert np.array_equal(cut[~above], base[~above], equal_nan=True)
+    others = [c for c in range(ck.N_RESULTS) if c not in (ck.R_CRITICAL, ck.R_REQUIRED_RATE)]
+    assert np.array_equal(cut[:, others], base[:, others], equal_nan=True)
+    summary = _summary(narrow)
+    assert summary["counters"]["no_critical_factor"] == int(above.sum())
+    metric = summary["metrics"]["critical_wind_factor"]
+    assert metric["count"] == RUNS - int(above.sum())
+    slew = summary["metrics"]["required_slew_rate_deg_s"]
+    assert slew["count"] == RUNS - int(above.sum())
+    if top == 3:
+        return
+    assert metric["max"] <= top
+    assert all(p["value"] <= top for p in metric["percentiles"].values())
+    assert all(c["value"] <= top for c in metric["worst"])
+    assert slew["max"] == pytest.approx(float(np.max(base[~above, ck.R_REQUIRED_RATE])) / DEG,
+                                        rel=1e-12)
+
+
+def test_the_search_minimum_does_not_cut_the_exact_critical_factor(tmp_path: Path) -> None:
+    """analyze reads the exact critical factor from the superposition whatever ``min`` (it
+    reports 4.267 with min 4.5; ``min`` only starts the bracketing searches), and so does
+    the campaign: the same results with min 1 and min 4.5."""
+    path = tmp_path / "min45.yaml"
+    data = vls1_data()
+    data["dispersions"] = DISPERSIONS
+    data["criteria"]["wind_factor_search"]["min"] = 4.5
+    write_variant(tmp_path, data, path.name)
+    analysis = load_analysis(path)
+    steps = run_six_steps(analysis.spec, analysis.source, analysis.model).steps
+    assert steps.critical_wind_factor == pytest.approx(4.267, abs=0.001)
+    base, _ = evaluate_samples(campaign_plan(_file(tmp_path, "min1.yaml")), 0, 40)
+    shifted, _ = evaluate_samples(campaign_plan(path), 0, 40)
+    assert np.array_equal(base, shifted, equal_nan=True)
+    assert np.nanmin(shifted[:, ck.R_CRITICAL]) < 4.5
+
+
+# --- unstable loops -----------------------------------------------------------------------
+
+def _unstable(plan: CampaignPlan, runs: int) -> np.ndarray:
+    """Per run, whether its flight without wind loses control, flown alone by the six
+    steps' model (with the error limit, stopping there): analyze's "control is lost without
+    wind"."""
+    return np.array([case_model(plan, i)[0].run(0.0, saturate=False).lost_control
+                     for i in range(runs)])
+
+
+def test_unstable_delayed_loops_are_losses_of_control_and_enter_no_metric(
+        tmp_path: Path) -> None:
+    """delay 0.1 s ± 80 % (the loop's delay margin is 0.134 s): the runs that lose control
+    without wind are counted in P(loss of control) and lost_control_without_wind, not in
+    blew_up, and none of their values is in any metric: each metric's count, and max |β|'s
+    maximum, is that of the other runs flown alone (the old code let them in: max |β| of
+    thousands of degrees, critical factor 0)."""
+    plan = campaign_plan(_file(tmp_path, "delay.yaml", DELAYED, delay="0.1 s"))
+    unstable = _unstable(plan, RUNS)
+    assert 5 < unstable.sum() < RUNS - 5
+    results, inputs = evaluate_samples(plan, 0, RUNS)
+    assert np.all(results[unstable, ck.R_STATUS] == pl.STATUS_LOST_CONTROL)
+    assert np.all(np.isnan(results[unstable][:, 1:ck.N_RESULTS - 1]))
+    assert not results[unstable, ck.R_LINEAR_OK].any()
+    assert inputs.shown["actuator.delay"][unstable].min() > 0.134  # past the delay margin
+    summary = _summary(plan)
+    counters = summary["counters"]
+    assert counters["lost_control_without_wind"] == int(unstable.sum())
+    assert counters["blew_up"] == 0
+    assert counters["lost_control"] == int(np.sum(results[:, ck.R_STATUS]
+                                                  == pl.STATUS_LOST_CONTROL))
+    assert counters["lost_control"] >= unstable.sum()
+    loss = summary["probabilities"]["lost_control"]
+    assert loss["runs"] == RUNS and loss["count"] == counters["lost_control"]
+    stable = np.flatnonzero(~unstable)
+    for name in ("max_deflection_deg", "required_slew_rate_deg_s", "slew_rate_at_wind_deg_s",
+                 "critical_wind_factor", "max_attitude_error_deg"):
+        metric = summary["metrics"][name]
+        assert metric["count"] + metric["undefined"] == RUNS
+        assert metric["undefined"] >= unstable.sum()
+        assert not {c["case"] for c in metric["worst"]} & set(np.flatnonzero(unstable))
+    assert summary["metrics"]["max_deflection_deg"]["count"] == stable.size
+    assert summary["metrics"]["critical_wind_factor"]["count"] == stable.size
+    # max |β| of every stable run flown alone, unsaturated, without the error limit
+    demands = []
+    for i in stable:
+        model, factor, _ = case_model(plan, int(i))
+        free = dataclasses.replace(model, error_limit=math.inf)
+        demands.append(free.run(factor, saturate=False, rate_limited=True).max_beta_deg)
+    metric = summary["metrics"]["max_deflection_deg"]
+    assert metric["max"] == pytest.approx(max(demands), rel=1e-9)
+    assert all(p["value"] <= max(demands) * (1 + 1e-9) for p in metric["percentiles"].values())
+    text = text_report(run_campaign(plan, RUNS, 50))
+    assert (f"of which {int(unstable.sum())} lost control without wind (an unstable loop: "
+            "no value of theirs enters a metric)") in text
+    assert "numerical failures" not in text
+
+
+def test_a_delay_far_past_the_margin_is_loss_of_control_not_blow_up(tmp_path: Path) -> None:
+    """delay 0.3 s ± 80 %: most loops are unstable and their pairs (no error limit) later
+    blow up; the old code counted them as numerical failures and left P(loss) without most
+    of them. Now each is a loss of control, as analyze's "control is lost without wind"."""
+    plan = campaign_plan(_file(tmp_path, "delay3.yaml", DELAYED, delay="0.3 s"))
+    runs = 60
+    unstable = _unstable(plan, runs)
+    assert unstable.sum() > runs // 2
+    summary = json.loads(json_text(run_campaign(plan, runs, 30), include_timing=False))
+    counters = summary["counters"]
+    assert counters["blew_up"] == 0
+    assert counters["lost_control_without_wind"] == int(unstable.sum())
+    loss = summary["probabilities"]["lost_control"]
+    assert loss["runs"] == runs and loss["probability"] is not None
+    assert loss["count"] >= unstable.sum()
+
+
+def test_superpose_reports_the_no_wind_flight_s_max_error() -> None:
+    """The new column is max |θ - θ_ref| of the factor-0 flight: that of the six steps'
+    nominal flight (VLS-1, 0.4° scale), and a hand-made trace's, non-finite values skipped."""
+    analysis = load_analysis(Path(__file__).parents[2] / "analyses" / "vls1.yaml")
+    model = analysis.model
+    summary, trace = model.fly(np.array([0.0, 1.0]), np.full(2, math.inf),
+                               np.full(2, math.inf), record=li.N_TRACE)
+    out = np.empty(sp.N_SUPERPOSED)
+    sp.superpose(trace, int(summary[:, li.S_LAST].min()), model.dt, model.beta_max, 1.0, out)
+    nominal = model.run(0.0, saturate=False)
+    assert out[sp.P_NO_WIND_ERROR] / DEG == pytest.approx(nominal.max_error_deg, rel=1e-12)
+    assert out[sp.P_NO_WIND_ERROR] < out[sp.P_ERROR]  # the wind adds error
+    hand = np.zeros((4, 2, li.N_TRACE))
+    hand[:, 0, li.TRACE_ERROR] = [0.1, -0.3, 0.2, math.nan]
+    hand[:, 1, li.TRACE_ERROR] = [0.0, 5.0, 0.0, 0.0]
+    sp.superpose(hand, 3, 0.01, 1.0, 1.0, out)
+    assert out[sp.P_NO_WIND_ERROR] == 0.3
