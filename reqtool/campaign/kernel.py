@@ -27,8 +27,9 @@ starts only the bracketing searches; the superposition's critical factor ignores
 both). A sample whose flight at factor 0 already leaves the attitude-error limit has lost
 control without wind (an unstable loop, e.g. a delay past the loop's delay margin): it is
 a ``STATUS_LOST_CONTROL`` with no value (NaN, ``R_LINEAR_OK`` 0), so none enters a metric.
-A pair that blows up otherwise (a step too coarse for a dispersed sample) makes the sample a
-``STATUS_BLOW_UP``: it is counted and none of its values is used.
+Unless the step is outside RK4's stability region for that sample's loop
+(``step_too_coarse``): then, as a pair that blows up otherwise (a step too coarse for a
+dispersed sample), the sample is a ``STATUS_BLOW_UP``: counted, none of its values used.
 """
 
 from __future__ import annotations
@@ -45,6 +46,7 @@ from reqtool.analyze.factor_search import first_crossings
 from reqtool.physics import loop_integrator as li
 from reqtool.physics import pitch_loop as pl
 from reqtool.physics import superposition as sp
+from reqtool.physics.step_limit import rk4_growth
 
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.int64]
@@ -55,6 +57,7 @@ BoolArray = npt.NDArray[np.bool_]
  R_FLOWN_ERROR, R_LINEAR_OK) = range(8)
 N_RESULTS = 8
 SATURATION_TOLERANCE = 1e-9  # |β| ≥ β_max·(1 - this) counts as reaching β_max
+FROZEN_EVERY_S = 2.5  # the frozen times at which ``step_too_coarse`` checks a loop's modes
 
 _INF = math.inf
 
@@ -190,6 +193,26 @@ def critical_by_search(s: Samples, which: IntArray) -> tuple[FloatArray, FloatAr
     return critical, rate, blew
 
 
+def step_too_coarse(s: Samples, which: IntArray) -> BoolArray:
+    """Whether the step lies outside RK4's stability region (|R(λ·dt)| > 1) on a mode λ that
+    the loop itself damps (Re λ ≤ 0), for sample ``which[k]``'s loop frozen every
+    ``FROZEN_EVERY_S`` (no delay, no saturation): its flights' divergence is then numerical,
+    whatever attitude error it reached first. ``flight.check_stability`` refuses such a
+    step up front for the file's own inputs; a dispersed sample can still cross it."""
+    rows = np.arange(0, s.grid.shape[0], max(1, 2 * round(FROZEN_EVERY_S / s.dt)))
+    coarse = np.zeros(which.size, dtype=bool)
+    for k, i in enumerate(which):
+        scale, offset = _scaling(s.columns, s.scales[i], s.offsets[i])
+        frozen = s.grid[rows] * scale + offset
+        matrices = np.stack([pl.closed_loop_matrix(row, s.actuator, float(s.omegas[i]),
+                                                   float(s.zetas[i]), s.flex)
+                             for row in frozen])
+        modes = np.asarray(np.linalg.eigvals(matrices), dtype=np.complex128)
+        damped = modes.real <= 0.0
+        coarse[k] = bool(np.any(damped & (rk4_growth(modes * s.dt) > 1.0 + 1e-9)))
+    return coarse
+
+
 def evaluate(s: Samples) -> FloatArray:
     """Every sample's results (n, N_RESULTS), SI/rad (see the module docstring)."""
     n = s.wind_factors.size
@@ -203,8 +226,15 @@ def evaluate(s: Samples) -> FloatArray:
     # Control lost without wind (an unstable loop: the factor-0 flight leaves the limit; it
     # does so long before a physical divergence reaches the blow-up bound, so even a pair
     # that later blew up): a loss of control, and no value of it means anything.
+    # A step outside RK4's stability region for a sample's loop diverges too, and may cross
+    # the limit first: that is a numerical failure (a blow-up), not a loss of control.
     unstable = sup[:, sp.P_NO_WIND_ERROR] > s.error_limit
+    suspect = np.flatnonzero(unstable)
+    numerical = np.zeros(n, dtype=bool)
+    numerical[suspect] = step_too_coarse(s, suspect)
+    unstable &= ~numerical
     stable = ~unstable
+    pair_ok = pair_ok & ~numerical
     results[:, R_STATUS] = pl.STATUS_OK
     # The six steps' meaning: a critical factor beyond the search's maximum is "none up to
     # the maximum" (inf here; no ω_SR either).

@@ -20,6 +20,11 @@ def _growth(z: complex) -> float:
     return abs(1 + z + z * z / 2 + z**3 / 6 + z**4 / 24)
 
 
+def rk4_growth(z: ComplexArray) -> npt.NDArray[np.float64]:
+    """|R(z)| elementwise: what one RK4 step multiplies a mode by (z = λh)."""
+    return np.asarray(np.abs(1 + z + z * z / 2 + z**3 / 6 + z**4 / 24), dtype=np.float64)
+
+
 def largest_stable_step(eigenvalue: complex) -> float:
     """Largest h with |R(λh')| ≤ 1 for every h' ≤ h (inf for λ = 0, 0 for Re λ > 0 far out).
 

@@ -18,6 +18,7 @@ import pytest
 from reqtool.analyze import load_analysis
 from reqtool.analyze.six_steps import run_six_steps
 from reqtool.campaign import kernel as ck
+from reqtool.campaign.chunks import kernel_samples
 from reqtool.campaign.output import json_text, text_report
 from reqtool.campaign.runner import (
     CampaignPlan,
@@ -235,3 +236,33 @@ def test_superpose_reports_the_no_wind_flight_s_max_error() -> None:
     hand[:, 1, li.TRACE_ERROR] = [0.0, 5.0, 0.0, 0.0]
     sp.superpose(hand, 3, 0.01, 1.0, 1.0, out)
     assert out[sp.P_NO_WIND_ERROR] == 0.3
+
+
+def test_a_step_outside_rk4_s_region_is_a_blow_up_even_where_the_error_crossed_first(
+        tmp_path: Path) -> None:
+    """A second-order actuator of 30 Hz ± 80 % at a 10 ms step: the fastest samples' actuator
+    mode lies outside RK4's stability region, their flights diverge numerically, and some
+    cross the attitude limit before the blow-up detector fires; those are numerical
+    failures (blew_up), not losses of control without wind."""
+    data = vls1_data()
+    data["actuator"] = {"model": "second_order", "beta_max": "3 deg", "bandwidth": "30 Hz",
+                        "damping": 0.7}
+    data["dispersions"] = {"seed": 5, "actuator": {
+        "bandwidth": {"distribution": "uniform", "half_width": "80 %"}}}
+    plan = campaign_plan(write_variant(tmp_path, data, "fast.yaml"))
+    runs = 120
+    samples, inputs = kernel_samples(plan, 0, runs)
+    _, sup = ck.superposed_pairs(samples)
+    crossed = sup[:, sp.P_NO_WIND_ERROR] > samples.error_limit
+    assert crossed.sum() > 5  # the case this test is about
+    coarse = ck.step_too_coarse(samples, np.arange(runs))
+    assert np.all(coarse[crossed])
+    # RK4's region on the negative real axis ends at |z| ≈ 2.785: the coarse samples are
+    # the fast ones (|λ| = ω for ζ = 0.7)
+    omega = inputs.omegas
+    assert omega[coarse].min() * samples.dt > 2.0 and omega[~coarse].max() * samples.dt < 3.0
+    summary = json.loads(json_text(run_campaign(plan, runs, 60), include_timing=False))
+    counters = summary["counters"]
+    assert counters["lost_control_without_wind"] == 0 and counters["lost_control"] == 0
+    assert counters["blew_up"] >= crossed.sum()
+    assert summary["metrics"]["max_deflection_deg"]["max"] < 3
