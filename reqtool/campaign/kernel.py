@@ -21,8 +21,15 @@ so they are always the superposition's, exact. ``critical_by_search`` gives the 
 factor flown with the rate limit (the six steps' "with the rate limit" line) by the six
 steps' bracketing search (``factor_search.first_crossings``), for any batch of samples.
 
-A pair that blows up (a step too coarse for a dispersed sample) makes the sample a
-``STATUS_BLOW_UP``: it is counted and none of its values is used.
+A critical factor above the search's maximum (``criteria.wind_factor_search.max``) is
+``inf``, "none up to the maximum", without ω_SR, as the six steps report it (their ``min``
+starts only the bracketing searches; the superposition's critical factor ignores it in
+both). A sample whose flight at factor 0 already leaves the attitude-error limit has lost
+control without wind (an unstable loop, e.g. a delay past the loop's delay margin): it is
+a ``STATUS_LOST_CONTROL`` with no value (NaN, ``R_LINEAR_OK`` 0), so none enters a metric.
+Unless the step is outside RK4's stability region for that sample's loop
+(``step_too_coarse``): then, as a pair that blows up otherwise (a step too coarse for a
+dispersed sample), the sample is a ``STATUS_BLOW_UP``: counted, none of its values used.
 """
 
 from __future__ import annotations
@@ -39,6 +46,7 @@ from reqtool.analyze.factor_search import first_crossings
 from reqtool.physics import loop_integrator as li
 from reqtool.physics import pitch_loop as pl
 from reqtool.physics import superposition as sp
+from reqtool.physics.step_limit import rk4_growth
 
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.int64]
@@ -49,6 +57,7 @@ BoolArray = npt.NDArray[np.bool_]
  R_FLOWN_ERROR, R_LINEAR_OK) = range(8)
 N_RESULTS = 8
 SATURATION_TOLERANCE = 1e-9  # |β| ≥ β_max·(1 - this) counts as reaching β_max
+FROZEN_EVERY_S = 2.5  # the frozen times at which ``step_too_coarse`` checks a loop's modes
 
 _INF = math.inf
 
@@ -184,6 +193,26 @@ def critical_by_search(s: Samples, which: IntArray) -> tuple[FloatArray, FloatAr
     return critical, rate, blew
 
 
+def step_too_coarse(s: Samples, which: IntArray) -> BoolArray:
+    """Whether the step lies outside RK4's stability region (|R(λ·dt)| > 1) on a mode λ that
+    the loop itself damps (Re λ ≤ 0), for sample ``which[k]``'s loop frozen every
+    ``FROZEN_EVERY_S`` (no delay, no saturation): its flights' divergence is then numerical,
+    whatever attitude error it reached first. ``flight.check_stability`` refuses such a
+    step up front for the file's own inputs; a dispersed sample can still cross it."""
+    rows = np.arange(0, s.grid.shape[0], max(1, 2 * round(FROZEN_EVERY_S / s.dt)))
+    coarse = np.zeros(which.size, dtype=bool)
+    for k, i in enumerate(which):
+        scale, offset = _scaling(s.columns, s.scales[i], s.offsets[i])
+        frozen = s.grid[rows] * scale + offset
+        matrices = np.stack([pl.closed_loop_matrix(row, s.actuator, float(s.omegas[i]),
+                                                   float(s.zetas[i]), s.flex)
+                             for row in frozen])
+        modes = np.asarray(np.linalg.eigvals(matrices), dtype=np.complex128)
+        damped = modes.real <= 0.0
+        coarse[k] = bool(np.any(damped & (rk4_growth(modes * s.dt) > 1.0 + 1e-9)))
+    return coarse
+
+
 def evaluate(s: Samples) -> FloatArray:
     """Every sample's results (n, N_RESULTS), SI/rad (see the module docstring)."""
     n = s.wind_factors.size
@@ -194,20 +223,35 @@ def evaluate(s: Samples) -> FloatArray:
     results = np.full((n, N_RESULTS), math.nan)
     pair_ok, sup = superposed_pairs(s)
     limits = s.rate_limits
+    # Control lost without wind (an unstable loop: the factor-0 flight leaves the limit; it
+    # does so long before a physical divergence reaches the blow-up bound, so even a pair
+    # that later blew up): a loss of control, and no value of it means anything.
+    # A step outside RK4's stability region for a sample's loop diverges too, and may cross
+    # the limit first: that is a numerical failure (a blow-up), not a loss of control.
+    unstable = sup[:, sp.P_NO_WIND_ERROR] > s.error_limit
+    suspect = np.flatnonzero(unstable)
+    numerical = np.zeros(n, dtype=bool)
+    numerical[suspect] = step_too_coarse(s, suspect)
+    unstable &= ~numerical
+    stable = ~unstable
+    pair_ok = pair_ok & ~numerical
     results[:, R_STATUS] = pl.STATUS_OK
-    results[:, R_CRITICAL] = sup[:, sp.P_CRITICAL]
-    results[:, R_REQUIRED_RATE] = sup[:, sp.P_CRITICAL_RATE]
+    # The six steps' meaning: a critical factor beyond the search's maximum is "none up to
+    # the maximum" (inf here; no ω_SR either).
+    beyond = sup[:, sp.P_CRITICAL] > s.search[1]
+    results[:, R_CRITICAL] = np.where(beyond, _INF, sup[:, sp.P_CRITICAL])
+    results[:, R_REQUIRED_RATE] = np.where(beyond, math.nan, sup[:, sp.P_CRITICAL_RATE])
     results[:, R_MAX_BETA] = sup[:, sp.P_DEMAND]
     quiet_fs = sup[:, sp.P_ACTUATOR_RATE] <= limits
-    linear_fs = (pair_ok & quiet_fs
+    linear_fs = (pair_ok & stable & quiet_fs
                  & (sup[:, sp.P_DEMAND] < s.beta_maxes * (1 - SATURATION_TOLERANCE))
                  & (sup[:, sp.P_ERROR] <= s.error_limit))
     results[:, R_LINEAR_OK] = linear_fs
     results[linear_fs, R_FLOWN_MAX_BETA] = sup[linear_fs, sp.P_DEMAND]
     results[linear_fs, R_FLOWN_RATE] = sup[linear_fs, sp.P_RATE]
     results[linear_fs, R_FLOWN_ERROR] = sup[linear_fs, sp.P_ERROR]
-    blew = ~pair_ok
-    flown = np.flatnonzero(pair_ok & ~linear_fs)
+    blew = ~pair_ok & stable
+    flown = np.flatnonzero(pair_ok & stable & ~linear_fs)
     summary = fly_samples(s, flown, s.wind_factors[flown], s.beta_maxes[flown],
                           limits[flown])
     results[flown, R_STATUS] = summary[:, li.S_STATUS]
@@ -215,12 +259,14 @@ def evaluate(s: Samples) -> FloatArray:
     results[flown, R_FLOWN_RATE] = summary[:, li.S_MAX_RATE]
     results[flown, R_FLOWN_ERROR] = summary[:, li.S_MAX_ERROR]
     blew[flown] |= summary[:, li.S_STATUS] == pl.STATUS_BLOW_UP
-    demand = np.flatnonzero(pair_ok & ~quiet_fs)  # the rate limit acts at f_s
+    demand = np.flatnonzero(pair_ok & stable & ~quiet_fs)  # the rate limit acts at f_s
     summary = fly_samples(s, demand, s.wind_factors[demand], np.full(demand.size, _INF),
                           limits[demand])
     results[demand, R_MAX_BETA] = summary[:, li.S_MAX_BETA]
     blew[demand] |= summary[:, li.S_STATUS] == pl.STATUS_BLOW_UP
     results[blew, R_STATUS] = pl.STATUS_BLOW_UP
-    for column in range(1, N_RESULTS - 1):  # a blown-up sample contributes no value
-        results[blew, column] = math.nan
+    results[unstable, R_STATUS] = pl.STATUS_LOST_CONTROL
+    void = blew | unstable
+    for column in range(1, N_RESULTS - 1):  # a blown-up or unstable sample: no value
+        results[void, column] = math.nan
     return results
