@@ -213,7 +213,8 @@ class CampaignResult:
                    "fingerprint": plan.fingerprint, "seed": plan.seed,
                    "runs_requested": self.requested, "runs_done": self.done,
                    "complete": self.done == self.requested and not self.interrupted,
-                   "dispersions": described, **self.stats.summary()}
+                   "dispersions": described, "notes": list(plan.model.notes),
+                   **self.stats.summary()}
         if plan.has_profiles:  # per profile: its share, runs, statistics (no worst cases)
             summary["wind_profiles"] = [
                 {"index": k, "profile": name, "probability": float(probability),

@@ -86,7 +86,8 @@ def text_report(result: CampaignResult) -> str:
         f"INTERRUPTED: partial statistics of {s['runs_done']} of {s['runs_requested']} runs")
     lines = [f"{s['analysis']}  ({s['file']})",
              f"  campaign: {s['runs_done']} runs, seed {s['seed']} ({state})",
-             "  dispersed: " + "; ".join(s["dispersions"]), ""]
+             "  dispersed: " + "; ".join(s["dispersions"]),
+             *(f"  note: {note}" for note in s["notes"]), ""]
     for name, (label, unit, levels) in SHOWN.items():
         metric = s["metrics"][name]
         if not metric["count"]:

@@ -262,6 +262,30 @@ def test_a_wind_table_is_held_at_its_end_and_the_output_says_so(cli: Any,
     assert status == 0 and "note: " in out and "short.yaml:" in out
 
 
+def test_the_campaign_prints_the_analysis_notes(cli: Any, tmp_path: Path) -> None:
+    """The campaign flies the same tables, so it says the same located notes (text and
+    JSON ``notes``; an empty list when there are none)."""
+    import json
+
+    data = vls1_data()
+    data["simulation"]["end"] = "70 s"
+    data["dispersions"] = {"runs": 4, "vehicle": {"mu_alpha": {"std": "1 %"}}}
+    path = write_variant(tmp_path, data)
+    status, out, err = cli("campaign", str(path))
+    assert status == 0, err
+    notes = [line for line in out.splitlines() if line.startswith("  note: ")]
+    tables = {"vehicle.table", "trajectory.pitch_program", "trajectory.altitude"}
+    assert {name for name in tables for note in notes if f" {name} covers" in note} == tables
+    assert all(note.startswith(f"  note: {path}:") for note in notes)
+    status, out, err = cli("campaign", str(path), "--format", "json")
+    assert status == 0, err
+    assert json.loads(out)["notes"] == [note.removeprefix("  note: ") for note in notes]
+    data["simulation"]["end"] = "55 s"
+    status, out, _ = cli("campaign", str(write_variant(tmp_path, data, "inside.yaml")),
+                         "--format", "json")
+    assert status == 0 and json.loads(out)["notes"] == []
+
+
 def test_a_window_past_the_vehicle_table_is_a_located_note(tmp_path: Path) -> None:
     data = vls1_data()
     data["simulation"]["end"] = "70 s"
