@@ -23,8 +23,6 @@ from reqtool.analyze.flex import flex_array, mode_rows
 from reqtool.analyze.flight import FlightModel, coefficient_rows
 from reqtool.analyze.spec import AnalysisSpec
 from reqtool.analyze.stability_spec import StabilityCriteria
-from reqtool.load.diagnostics import SourceError
-from reqtool.load.yaml_reader import LoadedYaml
 from reqtool.physics import linear_loop as ll
 from reqtool.physics import margins as mg
 from reqtool.physics import pitch_loop as pl
@@ -73,6 +71,7 @@ class StabilityPoint:
     delay_margin_s: float | None
     bending: list[ModeResult] = field(default_factory=list)
     failures: list[str] = field(default_factory=list)
+    margins_reason: str | None = None  # why the margins are None (an unstable loop)
 
     @property
     def criteria_met(self) -> bool:
@@ -195,18 +194,19 @@ def search_actuator(base: ActuatorCase, bandwidth_hz: float) -> ActuatorCase:
     return ActuatorCase(base.model, TWO_PI * bandwidth_hz, base.zeta, base.delay)
 
 
-def meets_criteria(loop: FrozenLoop, actuator: ActuatorCase, criteria: StabilityCriteria
-                   ) -> tuple[bool, list[str]]:
+def meets_criteria(loop: FrozenLoop, actuator: ActuatorCase, criteria: StabilityCriteria,
+                   explain: bool = False) -> tuple[bool, list[str]]:
     """Whether every criterion holds at this time (the searches' question): the margins
-    first, the eigenvalues only when the margins pass."""
+    first, the eigenvalues only when the margins pass (or, ``explain``, to say "unstable"
+    rather than quote the margins of an unstable loop)."""
     point = evaluate_point(loop, actuator, criteria, eigenvalues=False)
-    if point.failures:
+    if point.failures and not explain:
         return False, point.failures
     values = loop.eigenvalues(actuator)
     worst = complex(values[int(np.argmax(values.real))])
     if worst.real > STABLE_TOLERANCE:
-        return False, [f"unstable (eigenvalue {worst.real:.3g}{worst.imag:+.3g}j 1/s)"]
-    return True, []
+        return False, [unstable_text(worst)]
+    return not point.failures, point.failures
 
 
 def evaluate_point(loop: FrozenLoop, actuator: ActuatorCase, criteria: StabilityCriteria,
@@ -218,6 +218,8 @@ def evaluate_point(loop: FrozenLoop, actuator: ActuatorCase, criteria: Stability
         values = loop.eigenvalues(actuator)
         worst = complex(values[int(np.argmax(values.real))])
     stable = worst.real <= STABLE_TOLERANCE
+    if not stable:
+        return unstable_point(loop.time, worst)
     m = loop.margins(actuator)
     point = StabilityPoint(
         loop.time, stable, worst.real, worst, m.gain_margin_low_db, m.gain_margin_high_db,
@@ -227,8 +229,6 @@ def evaluate_point(loop: FrozenLoop, actuator: ActuatorCase, criteria: Stability
     bgm = criteria.bending_gain_margin.value
     bpm = criteria.bending_phase_margin.value if criteria.bending_phase_margin else None
     fail = point.failures
-    if not stable:
-        fail.append(f"unstable (eigenvalue {worst.real:.3g}{worst.imag:+.3g}j 1/s)")
     if point.gain_margin_low_db is not None and point.gain_margin_low_db < gm:
         fail.append(f"gain margin below crossover {point.gain_margin_low_db:.3g} dB < {gm:g} dB")
     if point.gain_margin_high_db is not None and point.gain_margin_high_db < gm:
@@ -255,19 +255,16 @@ def all_points(loops: list[FrozenLoop], actuator: ActuatorCase,
     return [evaluate_point(loop, actuator, criteria) for loop in loops]
 
 
-def unstable_error(spec: AnalysisSpec, loaded: LoadedYaml, point: StabilityPoint,
-                   index: int) -> SourceError:
-    path: tuple[str | int, ...] = ("stability",)
-    if spec.stability is not None and spec.stability.times is not None:
-        path = ("stability", "times", index)
-    w = point.worst_eigenvalue
-    extras = [name for name, given in (("bending modes", spec.bending),
-                                       ("filters", spec.controller.filters)) if given]
-    with_what = f" with the {' and '.join(extras)}" if extras else ""
-    return SourceError(
-        loaded.file,
-        f"{'.'.join(str(p) for p in path)}: the closed loop{with_what} is unstable at "
-        f"t = {point.time_s:g} s (eigenvalue {w.real:.4g}{w.imag:+.4g}j 1/s, "
-        f"{abs(w.imag) / TWO_PI:.3g} Hz); an unstable loop has no margins: change the "
-        "filters (attenuate or phase the mode), the gains or the actuator",
-        loaded.position(path))
+def unstable_text(worst: complex) -> str:
+    """``unstable (eigenvalue 0.0766+3.17j 1/s, 0.505 Hz)``: the failure of an unstable time."""
+    return (f"unstable (eigenvalue {worst.real:.3g}{worst.imag:+.3g}j 1/s, "
+            f"{abs(worst.imag) / TWO_PI:.3g} Hz)")
+
+
+def unstable_point(time: float, worst: complex) -> StabilityPoint:
+    """A frozen time whose closed loop is unstable: a result (the criteria fail), with no
+    margins (a margin measures the distance to instability of a stable loop)."""
+    return StabilityPoint(time, False, worst.real, worst, None, None, None, None, None,
+                          failures=[unstable_text(worst)],
+                          margins_reason="the closed loop is unstable at this time: an "
+                                         "unstable loop has no margins")

@@ -3,7 +3,7 @@ and the actuator bandwidth the margins need beside the slew-rate design point D_
 
 from __future__ import annotations
 
-from reqtool.analyze.stability import StabilityPoint
+from reqtool.analyze.stability import TWO_PI, StabilityPoint
 from reqtool.analyze.stability_search import StabilityResult
 from reqtool.load.quantities import format_number
 
@@ -24,6 +24,11 @@ def gain_margins_text(p: StabilityPoint) -> str:
 
 
 def point_line(p: StabilityPoint) -> str:
+    if not p.stable:
+        w = p.worst_eigenvalue
+        return (f"t = {format_number(p.time_s, 4)} s: closed loop unstable, eigenvalue "
+                f"{w.real:.4g}{w.imag:+.4g}j 1/s ({format_number(abs(w.imag) / TWO_PI, 3)} Hz):"
+                " no margins — FAILS")
     bending = ", ".join(
         f"{format_number(m.frequency_hz, 3)} Hz {format_number(m.gain_margin_db, 3)} dB"
         + ("" if m.phase_margin_deg is None else
@@ -48,10 +53,18 @@ def stability_lines(result: StabilityResult, design_point_hz: float | None) -> l
                      f"{format_number(c.bending_phase_margin.value, 3)}°)")
     lines = [f"stability margins, loop broken at the nozzle command ({criteria}):"]
     lines += ["  " + point_line(p) for p in result.points]
-    lines.append(f"minimum margins: gain {_n(result.min_gain_margin_db, 3, ' dB')}, phase "
-                 f"{_n(result.min_phase_margin_deg, 3, '°')}, bending "
-                 f"{_n(result.min_bending_gain_margin_db, 3, ' dB')}; criteria "
-                 + ("met at every time" if result.criteria_met else "NOT met"))
+    unstable = result.unstable_times_s
+    over = "" if not unstable else (
+        " over the stable times only (unstable at t = "
+        + ", ".join(format_number(t, 4) for t in unstable) + " s)")
+    if len(unstable) == len(result.points):
+        lines.append("minimum margins: none — the closed loop is unstable at every frozen "
+                     "time; criteria NOT met")
+    else:
+        lines.append(f"minimum margins{over}: gain {_n(result.min_gain_margin_db, 3, ' dB')}, "
+                     f"phase {_n(result.min_phase_margin_deg, 3, '°')}, bending "
+                     f"{_n(result.min_bending_gain_margin_db, 3, ' dB')}; criteria "
+                     + ("met at every time" if result.criteria_met else "NOT met"))
     low = result.min_actuator_bandwidth_hz
     high = result.max_actuator_bandwidth_hz
     actuator = f"actuator searched: {result.search_actuator}"

@@ -65,8 +65,13 @@ def render_stability_plots(result: StabilityResult) -> dict[str, bytes]:
                            f"{gain_text(mode.gain_margin_db)}")
         if point.bending:
             top.legend(loc="lower left", fontsize=8)
+        w = point.worst_eigenvalue
+        summary = (f"GM {gain_margins_text(point)}, PM {_pm(point.phase_margin_deg)}"
+                   if point.stable else
+                   f"closed loop UNSTABLE (eigenvalue {w.real:.3g}{w.imag:+.3g}j 1/s): "
+                   "no margins")
         top.set(ylabel="|L| (dB)", title=f"Loop broken at the nozzle command, {title}\n"
-                f"GM {gain_margins_text(point)}, PM {_pm(point.phase_margin_deg)}")
+                + summary)
         bottom.set(xlabel="frequency (Hz)", ylabel="∠L (deg)")
         top.grid(alpha=0.3, which="both")
         bottom.grid(alpha=0.3, which="both")

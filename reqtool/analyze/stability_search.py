@@ -1,7 +1,8 @@
 """Step 7 over all frozen times: the summary, and the derived actuator bandwidth and delay.
 
 ``run_stability`` evaluates the file's loop at every frozen time (an unstable one is a
-located error, reported with its eigenvalue), then searches the actuator bandwidth by a
+result: it fails the criteria, has no margins and is reported with its eigenvalue; the
+minimum margins are over the stable times), then searches the actuator bandwidth by a
 logarithmic scan of ``SEARCH_POINTS`` points plus bisection until the bracket is 1 % wide,
 and the transport delay by a linear scan plus bisection. A result that does not exist is
 None with its reason in ``reasons``.
@@ -29,12 +30,13 @@ from reqtool.analyze.stability import (
     frozen_loops,
     meets_criteria,
     search_actuator,
-    unstable_error,
 )
 from reqtool.analyze.stability_spec import StabilityCriteria, StabilitySpec
 from reqtool.load.diagnostics import SourceError
 from reqtool.load.yaml_reader import LoadedYaml
 from reqtool.physics import pitch_loop as pl
+
+UNSTABLE_KEY = "stability.unstable"  # in ``values()``: why the margins do not hold
 
 
 @dataclass(slots=True)
@@ -56,18 +58,27 @@ class StabilityResult:
     loops: list[FrozenLoop] = field(default_factory=list)
     actuator: ActuatorCase | None = None
 
-    def values(self) -> dict[str, float]:
+    @property
+    def unstable_times_s(self) -> list[float]:
+        """The frozen times at which the file's closed loop is unstable."""
+        return [p.time_s for p in self.points if not p.stable]
+
+    def values(self) -> dict[str, float | str]:
         """The numeric results as verification links name them (``stability.*``)."""
         names = ("min_gain_margin_db", "min_phase_margin_deg", "min_bending_gain_margin_db",
                  "min_actuator_bandwidth_hz", "max_actuator_bandwidth_hz", "max_delay_s")
         found = {f"stability.{n}": getattr(self, n) for n in names}
-        return {k: float(v) for k, v in found.items() if v is not None}
+        values: dict[str, float | str] = {k: float(v) for k, v in found.items()
+                                          if v is not None}
+        if self.unstable_times_s:  # verify fails a margin link with this (not a number)
+            values[UNSTABLE_KEY] = self.reasons["unstable"]
+        return values
 
 
-def _feasible(loops: list[FrozenLoop], actuator: ActuatorCase, criteria: StabilityCriteria
-              ) -> tuple[bool, list[str]]:
+def _feasible(loops: list[FrozenLoop], actuator: ActuatorCase, criteria: StabilityCriteria,
+              explain: bool = False) -> tuple[bool, list[str]]:
     for loop in loops:
-        ok, failures = meets_criteria(loop, actuator, criteria)
+        ok, failures = meets_criteria(loop, actuator, criteria, explain)
         if not ok:
             return False, [f"t = {loop.time:g} s: {f}" for f in failures]
     return True, []
@@ -104,7 +115,7 @@ def search_bandwidth(loops: list[FrozenLoop], base: ActuatorCase, criteria: Stab
                                                         " (add stability.bandwidth_search)"),
                           loaded.position(path if explicit else ("stability",)))
     if not any(flags):
-        failures = _feasible(loops, search_actuator(base, high), criteria)[1]
+        failures = _feasible(loops, search_actuator(base, high), criteria, explain=True)[1]
         result.reasons["min_actuator_bandwidth_hz"] = (
             f"no actuator bandwidth in {low:g}-{high:g} Hz meets the criteria; at {high:g} Hz: "
             + "; ".join(failures[:2]))
@@ -129,7 +140,7 @@ def search_delay(loops: list[FrozenLoop], base: ActuatorCase, criteria: Stabilit
         return _feasible(loops, case, criteria)[0]
 
     ok, failures = _feasible(loops, ActuatorCase(base.model, base.omega, base.zeta, 0.0),
-                             criteria)
+                             criteria, explain=True)
     if not ok:
         result.reasons["max_delay_s"] = ("the criteria fail even without delay: "
                                          + "; ".join(failures[:2]))
@@ -157,9 +168,6 @@ def run_stability(spec: AnalysisSpec, loaded: LoadedYaml, model: FlightModel
     loops = frozen_loops(spec, model)
     actuator = file_actuator(model, spec)
     points = all_points(loops, actuator, criteria)
-    for index, point in enumerate(points):
-        if not point.stable:
-            raise unstable_error(spec, loaded, point, index)
     gains = [g for p in points for g in (p.gain_margin_low_db, p.gain_margin_high_db)
              if g is not None]
     phases = [p.phase_margin_deg for p in points if p.phase_margin_deg is not None]
@@ -177,10 +185,22 @@ def run_stability(spec: AnalysisSpec, loaded: LoadedYaml, model: FlightModel
         points, criteria, min(gains) if gains else None, min(phases) if phases else None,
         min(bending) if bending else None, all(p.criteria_met for p in points),
         None, None, None, described, (low, high), loops=loops, actuator=actuator)
+    unstable = result.unstable_times_s
+    if unstable:
+        result.reasons["unstable"] = (
+            f"the closed loop is unstable at t = {', '.join(f'{t:g}' for t in unstable)} s: "
+            "no margins there; the minimum margins are over the stable times only")
+    if len(unstable) == len(points):
+        for name in ("min_gain_margin_db", "min_phase_margin_deg",
+                     "min_bending_gain_margin_db"):
+            result.reasons[name] = "the closed loop is unstable at every frozen time"
     if not gains:
-        result.reasons["min_gain_margin_db"] = "no phase crossover: the gain is unbounded"
+        result.reasons.setdefault("min_gain_margin_db",
+                                  "no phase crossover: the gain is unbounded")
+    if not phases:
+        result.reasons.setdefault("min_phase_margin_deg", "no rigid-body gain crossover")
     if not bending:
-        result.reasons["min_bending_gain_margin_db"] = "no bending modes in the file"
+        result.reasons.setdefault("min_bending_gain_margin_db", "no bending modes in the file")
     search_bandwidth(loops, actuator, criteria, low, high, result, loaded, search is not None)
     search_delay(loops, actuator, criteria, result)
     return result
@@ -207,7 +227,9 @@ def stability_json(result: StabilityResult) -> dict[str, Any]:
                          "phase_margin_deg": m.phase_margin_deg,
                          "meets_criteria": m.meets_criteria} for m in p.bending],
             "criteria_met": p.criteria_met, "failures": p.failures,
+            "margins_reason": p.margins_reason,
         } for p in result.points],
+        "unstable_times_s": result.unstable_times_s,
         "min_gain_margin_db": result.min_gain_margin_db,
         "min_phase_margin_deg": result.min_phase_margin_deg,
         "min_bending_gain_margin_db": result.min_bending_gain_margin_db,
@@ -221,4 +243,4 @@ def stability_json(result: StabilityResult) -> dict[str, Any]:
     }
 
 
-__all__ = ["SEARCH_ZETA", "StabilityResult", "run_stability", "stability_json"]
+__all__ = ["SEARCH_ZETA", "UNSTABLE_KEY", "StabilityResult", "run_stability", "stability_json"]

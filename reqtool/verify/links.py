@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from reqtool.analyze.stability_search import UNSTABLE_KEY
 from reqtool.load.diagnostics import Position, SourceError
 from reqtool.load.documents import Entry
 from reqtool.load.model import (
@@ -28,6 +29,9 @@ from reqtool.verify.campaign_results import PREFIX as CAMPAIGN_PREFIX
 from reqtool.verify.coverage import HUMAN_METHODS
 from reqtool.verify.criteria import Criterion, CriterionError, evaluate
 from reqtool.verify.evidence import Evidence
+
+MARGIN_RESULTS = frozenset(f"stability.{name}" for name in (
+    "min_gain_margin_db", "min_phase_margin_deg", "min_bending_gain_margin_db"))
 
 __all__ = ["HUMAN_METHODS", "LinkOutcome", "default_criterion", "evaluate_link"]
 
@@ -128,6 +132,15 @@ def _evaluate(req: AnyRequirement, link: VerificationLink, store: ArtifactStore,
                     f"runs); it gives e.g.: {', '.join((shown or campaign.names())[:6])}")
             _compare(req, link, outcome, link.result, value,
                      f"campaign of {link.artifact}, {campaign.runs} runs, seed {campaign.seed}")
+            return
+        unstable = record.steps.get(UNSTABLE_KEY)
+        if link.result in MARGIN_RESULTS and isinstance(unstable, str):
+            # the minimum over the stable times is no margin of a loop that is unstable
+            outcome.result = link.result
+            outcome.criterion = link.criterion or default_criterion(req, link.method,
+                                                                    link.result)
+            outcome.status = "fail"
+            outcome.detail = f"{link.result}: analysis {link.artifact}: {unstable}"
             return
         value = record.value(link.result)
         if value is None:
