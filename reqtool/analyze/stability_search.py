@@ -189,7 +189,8 @@ def run_stability(spec: AnalysisSpec, loaded: LoadedYaml, model: FlightModel
     if unstable:
         result.reasons["unstable"] = (
             f"the closed loop is unstable at t = {', '.join(f'{t:g}' for t in unstable)} s: "
-            "no margins there; the minimum margins are over the stable times only")
+            + ("no margins at any frozen time" if len(unstable) == len(points) else
+               "no margins there; the minimum margins are over the stable times only"))
     if len(unstable) == len(points):
         for name in ("min_gain_margin_db", "min_phase_margin_deg",
                      "min_bending_gain_margin_db"):

@@ -137,6 +137,8 @@ def build_report(result: VerificationResult) -> ReportData:
             value = record.steps[name]
             if isinstance(value, bool) or value is None:
                 shown = "—" if value is None else ("yes" if value else "no")
+            elif isinstance(value, str):  # stability.unstable: why the margins do not hold
+                shown = value
             else:
                 shown = format_number(float(value), 4)
             data.analysis_rows.append(ResultRow(key, name, value, unit_of(name), shown))
