@@ -137,9 +137,15 @@ def test_unstable_flexible_loop_is_reported_with_its_eigenvalue(cli: Cli,
     data = vls1_data()
     del data["controller"]["filters"]
     path = write_variant(tmp_path, data)
-    message, _ = located_error(cli, path, tmp_path, "--stability-only")
-    assert "unstable at t = 10 s" in message and "eigenvalue" in message
-    assert "Hz" in message and "margin" in message  # no margins for an unstable loop
+    # an unstable loop is a result (issue 9), not an input error: no margins, criteria fail
+    status, out, err = cli("analyze", str(path), "--stability-only", "--no-plots", "--out",
+                           str(tmp_path / "out"))
+    assert status == 0 and "Traceback" not in err, err
+    found = re.search(r"t = 10 s: closed loop unstable, eigenvalue ([0-9.]+)\+([0-9.]+)j "
+                      r"1/s \(([0-9.]+) Hz\): no margins — FAILS", out)
+    assert found is not None, out
+    assert float(found[1]) > 0 and 2.5 < float(found[3]) < 3.5  # the 3 Hz mode, unfiltered
+    assert "criteria NOT met" in out
     data["simulation"]["flexible_body"] = True  # the six steps refuse it too, located
     path = write_variant(tmp_path, data, "flying.yaml")
     status, _, err = cli("analyze", str(path), "--out", str(tmp_path / "out"))
@@ -147,14 +153,21 @@ def test_unstable_flexible_loop_is_reported_with_its_eigenvalue(cli: Cli,
     assert "unstable at t = 10 s" in err and "bending" in err
 
 
-def test_delay_that_destabilises_is_located(cli: Cli, tmp_path: Path) -> None:
+def test_delay_that_destabilises_is_reported_unstable(cli: Cli, tmp_path: Path) -> None:
     data = vls1_data()
     data["actuator"]["delay"] = "0.2 s"  # beyond every delay margin (about 0.13 s)
     path = write_variant(tmp_path, data)
-    status, _, err = cli("analyze", str(path), "--stability-only", "--out",
-                         str(tmp_path / "out"))
-    assert status == 2 and "Traceback" not in err
-    assert "stability: the closed loop" in err and "unstable at t =" in err
+    status, out, err = cli("analyze", str(path), "--stability-only", "--no-plots",
+                           "--format", "json", "--out", str(tmp_path / "out"))
+    assert status == 0 and "Traceback" not in err, err  # a result, not an input error
+    s = json.loads(out)["stability"]
+    assert s["unstable_times_s"] and s["criteria_met"] is False
+    for point in s["points"]:
+        if not point["stable"]:
+            assert point["phase_margin_deg"] is None and point["delay_margin_s"] is None
+            assert "unstable" in point["margins_reason"]
+    # the delay search starts from no delay, where this loop is stable (but below 30°)
+    assert s["max_delay_s"] is None and "without delay" in s["reasons"]["max_delay_s"]
 
 
 def _svg_texts(svg: str) -> list[str]:

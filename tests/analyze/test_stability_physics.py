@@ -38,16 +38,21 @@ def test_unfiltered_first_mode_is_not_gain_stabilised_and_the_filter_fixes_it() 
     analysis, loops, _ = vls1_loops()
     result = run_stability(analysis.spec, analysis.source, analysis.model)
     for loop, shown in zip(loops, result.points, strict=True):
-        bare = evaluate_point(_without_filters(loop), IDEAL, CRITERIA)
-        assert bare.bending[0].gain_margin_db < 0  # |L| peaks above 1 at 3 Hz
+        bare_loop = _without_filters(loop)
+        bare_margins = bare_loop.margins(IDEAL)
+        assert bare_margins.bending[0].gain_margin_db < 0  # |L| peaks above 1 at 3 Hz
+        bare = evaluate_point(bare_loop, IDEAL, CRITERIA)
         assert not bare.stable  # and here it is not phase-stabilised either
+        # an unstable loop is a result with no margins, not an error
+        assert bare.bending == [] and bare.phase_margin_deg is None and not bare.criteria_met
+        assert bare.failures[0].startswith("unstable (eigenvalue ")
         filtered = evaluate_point(loop, IDEAL, CRITERIA)
         assert filtered.stable
         assert filtered.bending[0].gain_margin_db >= 6.0
         assert shown.bending[0].gain_margin_db == filtered.bending[0].gain_margin_db
         # the notch buys what it was designed to: at least its 30 dB at the mode, less the
         # rigid loop's change across it
-        assert filtered.bending[0].gain_margin_db - bare.bending[0].gain_margin_db > 25
+        assert filtered.bending[0].gain_margin_db - bare_margins.bending[0].gain_margin_db > 25
 
 
 def _fly_frozen(data: dict[str, Any], tmp_path: Path, filters: bool) -> tuple[str, float]:
