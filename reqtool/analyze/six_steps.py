@@ -206,7 +206,7 @@ def run_six_steps(spec: AnalysisSpec, loaded: LoadedYaml, model: FlightModel) ->
         wind_max_attitude_error_deg=saturated.max_error_deg,
         wind_control_holds=not saturated.lost_control,
         wind_loss_of_control_time_s=saturated.end_time if saturated.lost_control else None,
-        attitude_error_limit_deg=model.error_limit * 180.0 / math.pi,
+        attitude_error_limit_deg=model.error_limit / DEG,
         beta_max_deg=beta_max,
         wind_saturated_max_deflection_deg=saturated.max_beta_deg,
         critical_wind_factor=critical,

@@ -9,6 +9,7 @@ anything is integrated rather than discovered as a blow-up afterwards.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -16,13 +17,18 @@ import numpy.typing as npt
 ComplexArray = npt.NDArray[np.complex128]
 
 
+def _stability_function(z: Any) -> Any:
+    """RK4's R(z) = 1 + z + z²/2 + z³/6 + z⁴/24, for a complex number or an array of them."""
+    return 1 + z + z * z / 2 + z**3 / 6 + z**4 / 24
+
+
 def _growth(z: complex) -> float:
-    return abs(1 + z + z * z / 2 + z**3 / 6 + z**4 / 24)
+    return abs(complex(_stability_function(z)))
 
 
 def rk4_growth(z: ComplexArray) -> npt.NDArray[np.float64]:
     """|R(z)| elementwise: what one RK4 step multiplies a mode by (z = λh)."""
-    return np.asarray(np.abs(1 + z + z * z / 2 + z**3 / 6 + z**4 / 24), dtype=np.float64)
+    return np.asarray(np.abs(_stability_function(z)), dtype=np.float64)
 
 
 def largest_stable_step(eigenvalue: complex) -> float:
