@@ -207,12 +207,28 @@ def evaluate_point(loop: FrozenLoop, actuator: ActuatorCase, criteria: Stability
                    disk: bool = True) -> StabilityPoint:
     """Margins, verdict and the criteria's judgement at one frozen time (``disk`` False: no
     disk margin, which no criterion uses; the searches)."""
-    m = loop.margins(actuator, disk)
+    return judge_margins(loop.time, loop.margins(actuator, disk), criteria)
+
+
+def evaluate_points(cases: list[tuple[FrozenLoop, ActuatorCase]],
+                    criteria: StabilityCriteria, disk: bool = True) -> list[StabilityPoint]:
+    """``evaluate_point`` of many (loop, actuator) pairs at once (a campaign's runs × frozen
+    times): their margins in batches (``margins.loop_margins_batch``), each judged alone."""
+    found = mg.loop_margins_batch([loop.open_loop(actuator) for loop, actuator in cases],
+                                  [loop.modes for loop, _ in cases],
+                                  [loop.drift_time_to_double_s for loop, _ in cases], disk)
+    return [judge_margins(loop.time, m, criteria)
+            for (loop, _), m in zip(cases, found, strict=True)]
+
+
+def judge_margins(time: float, m: mg.LoopMargins, criteria: StabilityCriteria
+                  ) -> StabilityPoint:
+    """The ``StabilityPoint`` of the margins ``m`` at ``time``, judged by ``criteria``."""
     worst = m.verdict.worst
     if not m.has_margins:
-        return unstable_point(loop.time, worst, m)
+        return unstable_point(time, worst, m)
     point = StabilityPoint(
-        loop.time, m.verdict.kind == STABLE, worst.real, worst, m.gain_margin_low_db,
+        time, m.verdict.kind == STABLE, worst.real, worst, m.gain_margin_low_db,
         m.gain_margin_high_db, m.phase_margin_deg,
         None if m.crossover is None else m.crossover / TWO_PI, m.delay_margin_s,
         verdict=m.verdict.kind, drift_time_to_double_s=m.verdict.time_to_double_s,
@@ -308,4 +324,4 @@ def unstable_point(time: float, worst: complex, margins: mg.LoopMargins | None =
 
 
 __all__ = ["DRIFT", "STABLE", "UNSTABLE", "ActuatorCase", "FrozenLoop", "ModeResult",
-           "StabilityPoint", "evaluate_point", "frozen_loops", "meets_criteria"]
+           "StabilityPoint", "evaluate_point", "evaluate_points", "frozen_loops", "meets_criteria"]

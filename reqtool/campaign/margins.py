@@ -26,7 +26,9 @@ from reqtool.analyze.spec import AnalysisSpec
 from reqtool.analyze.stability import (
     ActuatorCase,
     FrozenLoop,
+    StabilityPoint,
     evaluate_point,
+    evaluate_points,
     frozen_loops,
 )
 from reqtool.analyze.stability_spec import StabilityCriteria, StabilitySpec
@@ -92,7 +94,12 @@ def run_margins(mp: MarginPlan, loops: list[FrozenLoop], actuator: ActuatorCase
                 ) -> tuple[dict[str, float], bool]:
     """One run's least margins over the frozen times and whether the criteria hold (NaN
     margins and False when its loop is unstable at a frozen time)."""
-    points = [evaluate_point(loop, actuator, mp.criteria, disk=False) for loop in loops]
+    return least_margins([evaluate_point(loop, actuator, mp.criteria, disk=False)
+                          for loop in loops])
+
+
+def least_margins(points: list[StabilityPoint]) -> tuple[dict[str, float], bool]:
+    """The least margins of one run's frozen times (``run_margins``)."""
     if not all(p.has_margins for p in points):
         return dict.fromkeys(MARGIN_METRICS, math.nan), False
 
@@ -116,21 +123,36 @@ def chunk_margins(mp: MarginPlan, actuator_model: int, columns: npt.NDArray[np.i
                   scales: FloatArray, offsets: FloatArray, omegas: FloatArray,
                   zetas: FloatArray, delays: FloatArray, flexes: FloatArray | None,
                   valid: BoolArray) -> tuple[dict[str, FloatArray], BoolArray]:
-    """The margins of every run of a chunk (NaN and not met where ``valid`` is False)."""
+    """The margins of every run of a chunk (NaN and not met where ``valid`` is False): the
+    frozen loops of all its runs evaluated at once (``stability.evaluate_points``: the
+    margins of step 7, in batches), then each run's least over its times."""
     n = valid.size
     metrics = {name: np.full(n, math.nan) for name in MARGIN_METRICS}
     met = np.zeros(n, dtype=np.bool_)
-    for i in np.flatnonzero(valid):
-        loops = run_loops(mp, columns, scales[i], offsets[i],
-                          None if flexes is None else flexes[i])
+    runs = np.flatnonzero(valid)
+    cases: list[tuple[FrozenLoop, ActuatorCase]] = []
+    for i in runs:
         actuator = ActuatorCase(actuator_model, float(omegas[i]), float(zetas[i]),
                                 float(delays[i]))
-        values, ok = run_margins(mp, loops, actuator)
+        cases.extend((loop, actuator) for loop in run_loops(
+            mp, columns, scales[i], offsets[i], None if flexes is None else flexes[i]))
+    points = evaluate_points(cases, mp.criteria, disk=False)
+    times = mp.times.size
+    for j, i in enumerate(runs):
+        values, ok = least_margins(points[j * times:(j + 1) * times])
         for name, value in values.items():
             metrics[name][i] = value
         met[i] = ok
     return metrics, met
 
 
-__all__ = ["MARGIN_METRICS", "MET", "MarginPlan", "chunk_margins", "margin_plan",
-           "run_loops", "run_margins"]
+__all__ = [
+    "MARGIN_METRICS",
+    "MET",
+    "MarginPlan",
+    "chunk_margins",
+    "least_margins",
+    "margin_plan",
+    "run_loops",
+    "run_margins",
+]

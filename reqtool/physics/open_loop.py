@@ -26,6 +26,7 @@ from reqtool.physics import pitch_loop as pl
 
 FloatArray = npt.NDArray[np.float64]
 ComplexArray = npt.NDArray[np.complex128]
+IntArray = npt.NDArray[np.int64]
 
 MODAL_CONDITION_LIMIT = 1e8  # eigenvector condition number above which the solve is used
 MAX_PADE_ORDER = 16  # accurate to 1e-3 up to ωτ ≈ 22 (checked against control.pade)
@@ -46,58 +47,117 @@ class OpenLoop:
         return int(self.a.shape[0])
 
 
+class BatchResponse:
+    """L of K ``OpenLoop`` s of one order at complex points, each point of its own loop
+    (``at(s, loop)``: ``loop[i]`` is the index of the loop of ``s[i]``); ``poles`` (K, n)
+    are the eigenvalues of their state matrices (one batched ``np.linalg.eig``). Each loop
+    is evaluated in modal form (poles and residues) when its state matrix is safely
+    diagonalisable, else by a linear solve. One loop's response is the batch of one
+    (``LoopResponse``), so a campaign's batches and step 7's loops are the same arithmetic."""
+
+    def __init__(self, loops: list[OpenLoop]) -> None:
+        self.loops = loops
+        k = len(loops)
+        n = loops[0].order if loops else 0
+        if any(loop.order != n for loop in loops):
+            raise ValueError("a batch holds loops of one order")
+        self.order = n
+        self.d = np.array([loop.d for loop in loops], dtype=np.float64)
+        self.delay = np.array([loop.delay for loop in loops], dtype=np.float64)
+        self.residues = np.zeros((k, n), dtype=np.complex128)
+        self.modal = np.zeros(k, dtype=np.bool_)
+        if n == 0 or k == 0:
+            self.poles = np.zeros((k, n), dtype=np.complex128)
+            return
+        self.a = np.stack([loop.a for loop in loops]).astype(np.float64)
+        self.b = np.stack([loop.b for loop in loops]).astype(np.float64)
+        self.c = np.stack([loop.c for loop in loops]).astype(np.float64)
+        poles, vectors = np.linalg.eig(self.a)
+        self.poles = np.asarray(poles, dtype=np.complex128)
+        vectors = np.asarray(vectors, dtype=np.complex128)
+        finite = np.all(np.isfinite(vectors), axis=(1, 2))
+        inverse = np.full_like(vectors, np.nan)
+        try:
+            inverse[finite] = np.linalg.inv(vectors[finite])
+        except np.linalg.LinAlgError:  # one is singular: each alone
+            for i in np.flatnonzero(finite):
+                try:
+                    inverse[i] = np.linalg.inv(vectors[i])
+                except np.linalg.LinAlgError:
+                    finite[i] = False
+        # the condition number in the Frobenius norm, an upper bound of the 2-norm's
+        with np.errstate(invalid="ignore", over="ignore"):
+            condition = np.linalg.norm(vectors, axis=(1, 2)) * np.linalg.norm(inverse,
+                                                                              axis=(1, 2))
+        self.modal = finite & (condition < MODAL_CONDITION_LIMIT)
+        rows = np.flatnonzero(self.modal)
+        left = (inverse[rows] @ self.b[rows].astype(np.complex128))[:, :, 0]
+        right = (self.c[rows].astype(np.complex128) @ vectors[rows])[:, 0, :]
+        self.residues[rows] = right * left
+
+    def rational(self, s: ComplexArray, loop: IntArray) -> ComplexArray:
+        """c (sI - a)^-1 b + d of loop ``loop[i]`` at ``s[i]`` (1/s)."""
+        s = np.asarray(s, dtype=np.complex128).reshape(-1)
+        loop = np.asarray(loop, dtype=np.int64).reshape(-1)
+        if self.order == 0:
+            return np.asarray(self.d[loop] + 0j, dtype=np.complex128)
+        values = np.empty(s.size, dtype=np.complex128)
+        modal = self.modal[loop]
+        if modal.any():
+            own = loop[modal]
+            values[modal] = (self.residues[own] / (s[modal][:, None] - self.poles[own])
+                             ).sum(axis=1) + self.d[own]
+        if not modal.all():
+            rest = ~modal
+            own = loop[rest]
+            matrices = s[rest][:, None, None] * np.eye(self.order) - self.a[own]
+            x = np.linalg.solve(matrices, self.b[own].astype(np.complex128))
+            values[rest] = (self.c[own] @ x)[:, 0, 0] + self.d[own]
+        return values
+
+    def at(self, s: ComplexArray, loop: IntArray) -> ComplexArray:
+        """L(s) with the delay exact."""
+        s = np.asarray(s, dtype=np.complex128).reshape(-1)
+        loop = np.asarray(loop, dtype=np.int64).reshape(-1)
+        value = self.rational(s, loop)
+        delay = self.delay[loop]
+        return np.asarray(np.where(delay > 0.0, value * np.exp(-s * delay), value),
+                          dtype=np.complex128)
+
+    def jw(self, omega: FloatArray, loop: IntArray) -> ComplexArray:
+        """L(jω) at the angular frequencies ``omega`` (rad/s) of loops ``loop``."""
+        return self.at(np.asarray(1j * np.asarray(omega, dtype=np.float64).reshape(-1),
+                                  dtype=np.complex128), loop)
+
+
 class LoopResponse:
-    """L of an ``OpenLoop`` at any complex s (``at``) or on the imaginary axis (``jw``);
-    ``poles`` are the eigenvalues of its state matrix (the open-loop poles, 1/s)."""
+    """L of one ``OpenLoop`` at any complex s (``at``) or on the imaginary axis (``jw``);
+    ``poles`` are the eigenvalues of its state matrix (the open-loop poles, 1/s). A batch
+    of one loop (``BatchResponse``)."""
 
     def __init__(self, loop: OpenLoop) -> None:
         self.loop = loop
-        n = loop.order
-        self._modal: tuple[ComplexArray, ComplexArray] | None = None
-        if n == 0:
-            self.poles = np.zeros(0, dtype=np.complex128)
-            return
-        poles, vectors = np.linalg.eig(loop.a)
-        self.poles = np.asarray(poles, dtype=np.complex128)
-        if not np.all(np.isfinite(vectors)):
-            return
-        try:
-            inverse = np.linalg.inv(vectors)
-        except np.linalg.LinAlgError:
-            return
-        # the condition number in the Frobenius norm, an upper bound of the 2-norm's
-        condition = float(np.linalg.norm(vectors) * np.linalg.norm(inverse))
-        if condition < MODAL_CONDITION_LIMIT:
-            left = (inverse @ loop.b.astype(np.complex128))[:, 0]
-            right = (loop.c.astype(np.complex128) @ vectors)[0]
-            self._modal = (self.poles, right * left)
+        self.batch = BatchResponse([loop])
+        self.poles = self.batch.poles[0]
+
+    @property
+    def _modal(self) -> tuple[ComplexArray, ComplexArray] | None:
+        """(poles, residues) when the modal form is used, else None (the solve)."""
+        if not self.batch.modal[0]:
+            return None
+        return self.poles, self.batch.residues[0]
 
     def rational(self, s: ComplexArray) -> ComplexArray:
         """c (sI - a)^-1 b + d at the complex frequencies ``s`` (1/s)."""
         s = np.asarray(s, dtype=np.complex128)
-        loop = self.loop
-        if loop.order == 0:
-            return np.full(s.shape, complex(loop.d), dtype=np.complex128)
-        if self._modal is not None:
-            poles, residues = self._modal
-            flat = s.reshape(-1)
-            values = (residues[None, :] / (flat[:, None] - poles[None, :])).sum(axis=1)
-            return np.asarray(values.reshape(s.shape) + loop.d, dtype=np.complex128)
-        n = loop.order
-        flat = s.reshape(-1)
-        matrices = flat[:, None, None] * np.eye(n) - loop.a
-        rhs = np.broadcast_to(loop.b.astype(np.complex128), (flat.size, n, 1))
-        x = np.linalg.solve(matrices, rhs)
-        values = (loop.c @ x)[:, 0, 0] + loop.d
-        return np.asarray(values.reshape(s.shape), dtype=np.complex128)
+        return np.asarray(self.batch.rational(s, np.zeros(s.size, dtype=np.int64))
+                          .reshape(s.shape), dtype=np.complex128)
 
     def at(self, s: ComplexArray) -> ComplexArray:
         """L(s) with the delay exact."""
         s = np.asarray(s, dtype=np.complex128)
-        value = self.rational(s)
-        if self.loop.delay > 0.0:
-            value = value * np.exp(-s * self.loop.delay)
-        return np.asarray(value, dtype=np.complex128)
+        return np.asarray(self.batch.at(s, np.zeros(s.size, dtype=np.int64))
+                          .reshape(s.shape), dtype=np.complex128)
 
     def jw(self, omega: FloatArray) -> ComplexArray:
         """L(jω) at the angular frequencies ``omega`` (rad/s)."""
@@ -105,31 +165,51 @@ class LoopResponse:
                                   dtype=np.complex128))
 
 
-def transmission_zeros(loop: OpenLoop) -> ComplexArray:
-    """The finite zeros of c (sI - a)^-1 b + d (1/s), for placing frequency points.
+def transmission_zeros_batch(response: BatchResponse) -> list[ComplexArray]:
+    """The finite zeros of each loop's c (sI - a)^-1 b + d (1/s), for placing frequency
+    points.
 
     With d ≠ 0 the eigenvalues of a - b c / d. Otherwise, with relative degree r (the first
     Markov parameter c a^(r-1) b that is not negligible), the zero dynamics
     (I - b c a^(r-1) / (c a^(r-1) b))·a, whose spectrum is the n - r zeros and r
-    eigenvalues at 0 (dropped, the r of smallest modulus)."""
-    n = loop.order
-    if n == 0:
-        return np.zeros(0, dtype=np.complex128)
-    a, b, c = loop.a, loop.b, loop.c
-    if loop.d != 0.0:
-        return np.asarray(np.linalg.eigvals(a - b @ c / loop.d), dtype=np.complex128)
-    scale = float(np.linalg.norm(a)) or 1.0
-    power = np.eye(n)
+    eigenvalues at 0 (dropped, the r of smallest modulus). Batched eigenvalues."""
+    k, n = response.poles.shape
+    out: list[ComplexArray] = [np.zeros(0, dtype=np.complex128)] * k
+    if n == 0 or k == 0:
+        return out
+    a, b, c, d = response.a, response.b, response.c, response.d
+    direct = np.flatnonzero(d != 0.0)
+    if direct.size:
+        values = np.linalg.eigvals(a[direct] - b[direct] @ c[direct] / d[direct, None, None])
+        for i, v in zip(direct, values, strict=True):
+            out[i] = np.asarray(v, dtype=np.complex128)
+    scale = np.linalg.norm(a, axis=(1, 2))
+    scale = np.where(scale == 0.0, 1.0, scale)
+    size_cb = np.linalg.norm(c, axis=(1, 2)) * np.linalg.norm(b, axis=(1, 2))
+    todo = d == 0.0
+    power = np.broadcast_to(np.eye(n), (k, n, n)).copy()
+    eye = np.eye(n)
     for r in range(1, n + 1):
-        markov = float((c @ power @ b)[0, 0])
-        size = float(np.linalg.norm(c) * np.linalg.norm(b)) * scale ** (r - 1)
-        if abs(markov) > 1e-10 * size:
-            zero_dynamics = (np.eye(n) - b @ (c @ power) / markov) @ a
+        if not todo.any():
+            break
+        markov = (c @ power @ b)[:, 0, 0]
+        hit = todo & (np.abs(markov) > 1e-10 * size_cb * scale ** (r - 1))
+        if hit.any():
+            rows = np.flatnonzero(hit)
+            zero_dynamics = (eye - b[rows] @ (c[rows] @ power[rows])
+                             / markov[rows, None, None]) @ a[rows]
             values = np.linalg.eigvals(zero_dynamics)
-            order = np.argsort(np.abs(values))
-            return np.asarray(values[order[r:]], dtype=np.complex128)
+            for i, v in zip(rows, values, strict=True):
+                order = np.argsort(np.abs(v))
+                out[i] = np.asarray(v[order[r:]], dtype=np.complex128)
+            todo &= ~hit
         power = power @ a
-    return np.zeros(0, dtype=np.complex128)
+    return out
+
+
+def transmission_zeros(loop: OpenLoop) -> ComplexArray:
+    """``transmission_zeros_batch`` of one loop."""
+    return transmission_zeros_batch(BatchResponse([loop]))[0]
 
 
 def pade_order_for(delay: float, omega: float) -> int:
