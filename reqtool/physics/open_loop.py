@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
+from numba import njit
 
 from reqtool.physics import linear_loop as ll
 from reqtool.physics import pitch_loop as pl
@@ -45,6 +46,24 @@ class OpenLoop:
     @property
     def order(self) -> int:
         return int(self.a.shape[0])
+
+
+@njit(cache=True, error_model="numpy")
+def _modal_sums(s: ComplexArray, loop: IntArray, poles: ComplexArray,
+                residues: ComplexArray, d: FloatArray, out: ComplexArray) -> None:
+    """out[i] = Σ_j residues[loop[i], j] / (s[i] - poles[loop[i], j]) + d[loop[i]]."""
+    n = poles.shape[1]
+    for i in range(s.size):
+        k = loop[i]
+        re, im = 0.0, 0.0
+        for j in range(n):
+            xr = s[i].real - poles[k, j].real
+            xi = s[i].imag - poles[k, j].imag
+            rr, ri = residues[k, j].real, residues[k, j].imag
+            size = xr * xr + xi * xi
+            re += (rr * xr + ri * xi) / size
+            im += (ri * xr - rr * xi) / size
+        out[i] = complex(re + d[k], im)
 
 
 class BatchResponse:
@@ -103,10 +122,12 @@ class BatchResponse:
             return np.asarray(self.d[loop] + 0j, dtype=np.complex128)
         values = np.empty(s.size, dtype=np.complex128)
         modal = self.modal[loop]
-        if modal.any():
-            own = loop[modal]
-            values[modal] = (self.residues[own] / (s[modal][:, None] - self.poles[own])
-                             ).sum(axis=1) + self.d[own]
+        if modal.all():
+            _modal_sums(s, loop, self.poles, self.residues, self.d, values)
+        elif modal.any():
+            part = np.empty(int(modal.sum()), dtype=np.complex128)
+            _modal_sums(s[modal], loop[modal], self.poles, self.residues, self.d, part)
+            values[modal] = part
         if not modal.all():
             rest = ~modal
             own = loop[rest]
