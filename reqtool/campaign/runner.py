@@ -50,6 +50,7 @@ from reqtool.analyze.stability_sweep import (
     flight_window,
 )
 from reqtool.analyze.wind import Locate, WindProfile, build_wind
+from reqtool.campaign import kernel as ck
 from reqtool.campaign.chunks import (  # re-exported: the campaign's public API
     DEFAULT_CHUNK,
     PROFILE_INPUT,
@@ -62,6 +63,7 @@ from reqtool.campaign.chunks import (  # re-exported: the campaign's public API
     chunks,
     evaluate_chunk,
     evaluate_samples,
+    kernel_samples,
     sample_inputs,
 )
 from reqtool.campaign.kernel import FROZEN_EVERY_S, SCREEN_SPACING_S
@@ -199,16 +201,32 @@ def run_campaign(plan: CampaignPlan, runs: int | None = None, chunk: int = DEFAU
     return result
 
 
-def compile_kernels(path: Path | str) -> None:
+# The parts of the campaign's kernels ``compile_kernels`` compiles: the flights (the
+# superposition pairs, and the flights flown in full) and the stability screen (the
+# closed-loop eigenvalues of every run along the window, and RK4's step check).
+COMPILE_PARTS = ("flights", "screen")
+
+
+def compile_kernels(path: Path | str, part: str = "all") -> None:
     """Compile the campaign's kernels for the analysis file at ``path`` into numba's cache
-    (or load them from it): 4 runs flown as the file flies them (the superposition pairs),
-    and 4 with a nozzle that saturates at once (a thousandth of β_max), whose flights the
-    campaign flies in full. For a process that compiles ahead of a campaign: ``reqtool
-    verify`` after an install, the test suite before its workers start."""
+    (or load them from it), by flying 4 of its runs: ``part`` "flights" (their
+    superposition pairs, and the same runs with a nozzle that saturates at once, a
+    thousandth of β_max, as the campaign flies saturated runs in full), "screen" (their
+    closed-loop eigenvalues at the screen times, and the step check) or "all". For a
+    process that compiles ahead of a campaign: ``reqtool verify`` after an install (one
+    process per part, beside its analysis), the test suite before its workers start."""
+    if part not in ("all", *COMPILE_PARTS):
+        raise ValueError(f"part must be 'all' or one of {COMPILE_PARTS}, not {part!r}")
     plan = campaign_plan(path)
-    evaluate_chunk(plan, 0, 0, 4)
-    narrow = dataclasses.replace(plan.model, beta_max=plan.model.beta_max * 1e-3)
-    evaluate_chunk(dataclasses.replace(plan, model=narrow), 0, 0, 4)
+    samples, _ = kernel_samples(plan, 0, 4)
+    which = np.arange(samples.wind_factors.size, dtype=np.int64)
+    if part in ("all", "flights"):
+        ck.superposed_pairs(samples)
+        ck.fly_samples(samples, which, samples.wind_factors, samples.beta_maxes * 1e-3,
+                       samples.rate_limits)
+    if part in ("all", "screen"):
+        ck.window_unstable(samples, which)
+        ck.step_too_coarse(samples, which)
 
 
 def case_model(plan: CampaignPlan, index: int) -> tuple[FlightModel, float, dict[str, float]]:

@@ -398,7 +398,7 @@ def _fly_one(rows: FloatArray, span: Span, flights: Flights, i: int, actuator: A
     sizes = flex_sizes(flex)  # decoded once, not at every rates call
     compact = trace.shape[2] == 3
     record = trace.shape[0] > 0
-    tail, tail_new, k1 = scratch.tail, scratch.tail_new, scratch.k1
+    tail, tail_new = scratch.tail, scratch.tail_new
     for j in range(nt):
         tail[j] = x0[base + j]
     r0 = r1 = r2 = rows[0]  # the coefficient rows at the step's start, middle and end
@@ -422,7 +422,10 @@ def _fly_one(rows: FloatArray, span: Span, flights: Flights, i: int, actuator: A
     a2 = x0[ACT_2] if n_act > 1 else 0.0
     w += wf * r0[WIND]
     nw, nth, nq, nz, na1, na2 = w, th, q, z, a1, a2  # the state at the step's end
-    for step in range(n_steps + 1):
+    redo = False  # the step is taken again, on the ramp
+    target = sign = 0.0
+    step = 0
+    while True:
         r0 = rows[2 * step]
         finishing = step == n_steps
         if not finishing:
@@ -437,50 +440,39 @@ def _fly_one(rows: FloatArray, span: Span, flights: Flights, i: int, actuator: A
             u1 = _delayed(history, stencil, 0, 2 * step)
             u2 = _delayed(history, stencil, 1, 2 * step)
             u4 = _delayed(history, stencil, 2, 2 * step)
-        if finishing:
-            if ideal_limited and not tracking:
-                beta, _, _, _, _, k1a, _ = rates(
-                    w, th, q, z, a1, a2, tail, r0, Inputs(wind_factor=wf, command=ramp),
-                    actuator, limits, flex, sizes, k1)
-            else:
-                beta, _, _, _, _, k1a, _ = _stage(
-                    w, th, q, z, a1, a2, tail, r0, wf, delayed, u1, actuator, limits, flex,
-                    sizes, k1)
-        else:
-            beta = math.nan
-            k1a = 0.0
-            target = 0.0
-            command_mid = 0.0
-            if not (ideal_limited and not tracking):
-                (beta, nw, nth, nq, nz, na1, na2, _, _, _, _, k1a, _,
-                 command_mid) = _rk4(
-                    w, th, q, z, a1, a2, tail, r0, r1, r2, wf,
-                    Commands(given=delayed, start=u1, mid=u2, end=u4), actuator, limits, flex,
-                    sizes, dt, scratch, delayed)
-                if ideal_limited:  # would β move faster than the limit over this step?
-                    target = clip(u4 if delayed else command_of(
-                        nth, nq, nz, r2, flex, sizes, tail_new), bm)
-                    if abs(target - beta) > rl * dt:
-                        tracking = False
-                        ramp = beta
-            else:
+        # One RK4 step (on a finishing step only its first stage counts: β and the
+        # actuator's rate at the last boundary). An ideal rate-limited actuator's step is
+        # first taken on the command; if β would move faster than the limit over it, the
+        # same step is taken again (``redo``), on the ramp (module docstring). One call
+        # site of ``_rk4``: every site is inlined, and each costs seconds of the first compile.
+        ramping = ideal_limited and not tracking
+        if ramping:
+            if not redo:
                 target = clip(u1, bm)
-            if ideal_limited and not tracking:  # the step on the ramp
-                start = ramp
-                s = 1.0 if target > start else (-1.0 if target < start else 0.0)
-                middle = start + s * rl * 0.5 * dt
-                (beta, nw, nth, nq, nz, na1, na2, _, _, _, _, k1a, _,
-                 command_mid) = _rk4(
-                    w, th, q, z, a1, a2, tail, r0, r1, r2, wf,
-                    Commands(given=True, start=start, mid=middle, end=start + s * rl * dt),
-                    actuator, limits, flex, sizes, dt, scratch, delayed)
-                ramp = start + s * rl * dt
-                after = clip(u4 if delayed else command_of(
-                    nth, nq, nz, r2, flex, sizes, tail_new), bm)
-                if s * (ramp - after) >= 0.0:  # the ramp has met the command
+            sign = 1.0 if target > ramp else (-1.0 if target < ramp else 0.0)
+            commands = Commands(given=True, start=ramp, mid=ramp + sign * rl * 0.5 * dt,
+                                end=ramp + sign * rl * dt)
+        else:
+            commands = Commands(given=delayed, start=u1, mid=u2, end=u4)
+        (beta, nw, nth, nq, nz, na1, na2, _, _, _, _, k1a, _, command_mid) = _rk4(
+            w, th, q, z, a1, a2, tail, r0, r1, r2, wf, commands, actuator, limits, flex,
+            sizes, dt, scratch, delayed)
+        redo = False
+        if ideal_limited and not finishing:
+            after = clip(u4 if delayed else command_of(
+                nth, nq, nz, r2, flex, sizes, tail_new), bm)
+            if ramping:  # the step on the ramp: has the ramp met the command?
+                ramp = commands.end
+                if sign * (ramp - after) >= 0.0:
                     tracking = True
-            if delayed:
-                history[2 * step + 1] = command_mid
+            elif abs(after - beta) > rl * dt:  # faster than the limit: again, on the ramp
+                tracking = False
+                ramp = beta
+                target = after
+                redo = True
+                continue
+        if delayed and not finishing:
+            history[2 * step + 1] = command_mid
         error = th - r0[THETA_REF]
         if model == ACTUATOR_IDEAL:
             signed_rate = (beta - previous_beta) / dt if step > 0 else 0.0
@@ -534,6 +526,7 @@ def _fly_one(rows: FloatArray, span: Span, flights: Flights, i: int, actuator: A
         w, th, q, z, a1, a2 = nw, nth, nq, nz, na1, na2
         for j in range(nt):
             tail[j] = tail_new[j]
+        step += 1
     summary[i, S_STATUS] = status
     summary[i, S_LAST] = last
     summary[i, S_MAX_BETA] = max_beta

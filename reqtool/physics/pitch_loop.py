@@ -39,6 +39,7 @@ import numpy as np
 import numpy.typing as npt
 from numba import njit
 
+from reqtool.physics import numba_inlining as _numba_inlining  # noqa: F401  (numba's inlining, faster)
 from reqtool.physics.records import Actuator, FlexSizes, Inputs, Limits
 
 FloatArray = npt.NDArray[np.float64]

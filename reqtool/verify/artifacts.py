@@ -23,13 +23,16 @@ from reqtool.verify.junit_evidence import JUnitReport, read_junit
 __all__ = ["AnalysisRecord", "ArtifactError", "ArtifactStore", "Progress", "resolve_artifact"]
 
 T = TypeVar("T")
-# The second process of ``_compile_campaign_alongside``: the campaign's kernels compiled
-# into numba's cache for the file (``campaign.runner.compile_kernels``).
+# The processes of ``_compile_campaign_alongside``: one part of the campaign's kernels
+# compiled into numba's cache for the file (``campaign.runner.compile_kernels``).
 _COMPILE_CAMPAIGN = ("import sys\n"
                      "from reqtool.physics.numba_blas_probe import skip_numba_blas_probe\n"
                      "skip_numba_blas_probe()\n"
                      "from reqtool.campaign.runner import compile_kernels\n"
-                     "compile_kernels(sys.argv[1])\n")
+                     "compile_kernels(sys.argv[1], sys.argv[2])\n")
+# The parts, one process each (``campaign.runner.COMPILE_PARTS``, not imported here: that
+# would load the campaign for every verify).
+_COMPILE_PARTS = ("flights", "screen")
 
 ANALYSIS_SUFFIXES = (".yaml", ".yml")
 EVIDENCE_SUFFIXES = (".csv",)
@@ -101,7 +104,7 @@ class ArtifactStore:
         self._relative: dict[Path, str] = {}
         self._root = root.resolve()
         self.cache = AnalysisCache(root, cache_dir)
-        self._companion: subprocess.Popen[bytes] | None = None
+        self._companions: list[subprocess.Popen[bytes]] = []
 
     def resolve(self, name: str) -> Path:
         """``resolve_artifact`` once per distinct name in a run."""
@@ -219,22 +222,25 @@ class ArtifactStore:
 
     def _compile_campaign_alongside(self, path: Path) -> None:
         """After an install or an upgrade numba compiles the analysis's kernels and then the
-        campaign's, a minute or more each; the campaign's are compiled here in a second
-        process while this one analyzes (on another core), and the campaign waits for it.
+        campaign's, a minute or more in all; the campaign's are compiled here in more
+        processes while this one analyzes (one per part: the flights, the stability
+        screen; the compile itself is one core's work), and the campaign waits for them.
         Nothing starts when they are in numba's cache already."""
         from reqtool.campaign import kernel
         from reqtool.physics.jit_cache import kernels_cached
 
-        if self._companion is not None or kernels_cached(kernel):
+        if self._companions or kernels_cached(kernel):
             return
-        self._note("  compiling the campaign's kernels alongside, in a second process")
-        self._companion = subprocess.Popen(
-            [sys.executable, "-c", _COMPILE_CAMPAIGN, str(path)], stdin=subprocess.DEVNULL,
-            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        self._note(f"  compiling the campaign's kernels alongside, in {len(_COMPILE_PARTS)} "
+                   "more processes")
+        self._companions = [subprocess.Popen(
+            [sys.executable, "-c", _COMPILE_CAMPAIGN, str(path), part],
+            stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            for part in _COMPILE_PARTS]
 
     def _wait_for_companion(self) -> None:
-        if self._companion is not None:
-            self._companion.wait()  # its failure is ours to meet: we compile, as ever
+        for companion in self._companions:
+            companion.wait()  # a failure is ours to meet: we compile, as ever
 
     def _note(self, message: str) -> None:
         if self.progress is not None:
