@@ -172,7 +172,7 @@ def main() -> None:
     ck.fly_samples(samples, which, factors, limits, free)
     batch = time.perf_counter() - start
     print(f"{runs} x {FLIGHT_S:g} s flights, one parallel batch (loop_integrator.fly per "
-          f"flight, prange): {batch:.2f} s   (issue 5 target < 10 s)")
+          f"flight, in threads): {batch:.2f} s   (issue 5 target < 10 s)")
 
 
 def _timed(action) -> float:  # type: ignore[no-untyped-def]

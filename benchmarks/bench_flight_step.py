@@ -1,10 +1,11 @@
 """Issue 9: the cost of one flight-step of the one integrator, and how it scales with threads.
 
 The campaign's time per run is its superposition pair (two flights of the file's n_steps)
-through ``loop_integrator.fly`` in numba's ``prange``. This prints the time per flight-step
-of that pair kernel (``campaign.kernel.superposed_pairs``) on 2,000 sampled runs of the
-VLS-1 campaign of ``bench_campaign``, with 1 thread and with all of them (best of 5), and
-the parallel speed-up: what bounds the campaign's throughput on this machine.
+through ``loop_integrator.fly``, slices of the runs in threads (``physics.threads``). This
+prints the time per flight-step of that pair kernel (``campaign.kernel.superposed_pairs``)
+on 2,000 sampled runs of the VLS-1 campaign of ``bench_campaign``, with 1 thread and with
+all of them (best of 5), and the parallel speed-up: what bounds the campaign's throughput
+on this machine.
 Usage: ``python benchmarks/bench_flight_step.py [--samples N]``.
 """
 

@@ -5,9 +5,9 @@ read with the sample's scale/offset of the dispersed columns and its drawn wind 
 grid is never copied). Per sample:
 
 1. the superposition pair (factor 0 and 1, no saturation, no rate limit) in one batch of
-   two (numba ``prange`` over samples), and from it ``superposition.superpose``: the critical
-   factor f*, ω_SR at f*, and at the sample's own factor f_s the demand max |β|, max |dβ/dt|
-   and max |θ - θ_ref|;
+   two (slices of the samples in threads, ``threads.over_slices``), and from it
+   ``superposition.superpose``: the critical factor f*, ω_SR at f*, and at the sample's
+   own factor f_s the demand max |β|, max |dβ/dt| and max |θ - θ_ref|;
 2. where that is exact it is the result: the flown values at f_s when β stays below β_max,
    the error below the limit and the rate limit cannot act for f in [0, f_s] (then the
    saturated, rate-limited flight is the linear one);
@@ -48,8 +48,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import numpy.typing as npt
-from numba import get_num_threads, njit, prange
-from numba.np.ufunc.parallel import get_thread_id  # numba.get_thread_id, not in numba.__all__
+from numba import njit
 
 from reqtool.analyze.factor_search import first_crossings
 from reqtool.analyze.stability_sweep import pade_order
@@ -61,6 +60,7 @@ from reqtool.physics import superposition as sp
 from reqtool.physics.closed_loop_poles import STABLE_TOLERANCE, UNSTABLE, classify_poles
 from reqtool.physics.records import Actuator, Coefficients, Flights, Outputs, Span
 from reqtool.physics.step_limit import rk4_growth
+from reqtool.physics.threads import over_slices
 
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.int64]
@@ -135,38 +135,33 @@ def _scaling(columns: IntArray, scales: FloatArray, offsets: FloatArray,
     return scale, offset
 
 
-@njit(cache=True, parallel=True, error_model="numpy")
-def _pairs(grid: FloatArray, winds: FloatArray, profiles: IntArray, columns: IntArray,
-           scales: FloatArray, offsets: FloatArray, span: Span, x0: FloatArray,
-           wind_factors: FloatArray, beta_maxes: FloatArray, actuator: int,
+@njit(cache=True, nogil=True, error_model="numpy")
+def _pairs(start: int, stop: int, grid: FloatArray, winds: FloatArray, profiles: IntArray,
+           columns: IntArray, scales: FloatArray, offsets: FloatArray, span: Span,
+           x0: FloatArray, wind_factors: FloatArray, beta_maxes: FloatArray, actuator: int,
            omegas: FloatArray, zetas: FloatArray, delays: FloatArray, pair_status: FloatArray,
-           superposed: FloatArray, threads: int, flexes: FloatArray, load: FloatArray,
+           superposed: FloatArray, flexes: FloatArray, load: FloatArray,
            loads: FloatArray) -> None:
-    """Sample i's pair: ``pair_status[i]`` (1.0 if both flights flew without blowing up,
-    the first step at which the divergence monitor fired in either, -1: never), its
-    ``superpose`` values and, with a nozzle load, ``loads[i]`` of its critical-factor flight."""
-    # One trace per thread (numba.get_thread_id() < threads), none allocated in the loop.
+    """Samples start..stop's pairs: ``pair_status[i]`` (1.0 if both flights flew without
+    blowing up, the first step at which the divergence monitor fired in either, -1: never),
+    its ``superpose`` values and, with a nozzle load, ``loads[i]`` of its critical-factor
+    flight. Serial, without the GIL (``threads.over_slices`` runs slices in parallel)."""
     dt = span.dt
-    traces = np.empty((threads, span.n_steps + 1, 2, li.N_TRACE))
-    summaries = np.empty((threads, 2, li.N_SUMMARY))
+    trace = np.empty((span.n_steps + 1, 2, li.N_TRACE))
+    summary = np.empty((2, li.N_SUMMARY))
     with_loads = load.size > 0  # then also each sample's critical-factor loads
-    scratch = np.empty((threads, fl.PAIR_SCRATCH * (span.n_steps + 1) if with_loads else 0))
+    scratch = np.empty(fl.PAIR_SCRATCH * (span.n_steps + 1) if with_loads else 0)
     ideal = actuator == pl.ACTUATOR_IDEAL
     factors = np.array([0.0, 1.0])
     free = np.array([_INF, _INF])
-    # each sample's row of ``flexes``, or row 0 for all when they share one
-    rows = (np.arange(wind_factors.size) if flexes.shape[0] > 1
-            else np.zeros(wind_factors.size, dtype=np.int64))
-    for i in prange(wind_factors.size):
-        t = get_thread_id()  # type: ignore[no-untyped-call]
+    shared = flexes.shape[0] == 1  # every sample's flex, or the one they share
+    for i in range(start, stop):
         scale, offset = _scaling(columns, scales[i], offsets[i])
-        trace = traces[t]
-        summary = summaries[t]
         li.fly(Coefficients(grid=grid, wind=winds[profiles[i]], scale=scale, offset=offset),
                span, Flights(x0=x0, wind_factors=factors, beta_maxes=free, rate_limits=free,
                              error_limit=_INF),
                Actuator(model=actuator, omega=omegas[i], zeta=zetas[i], delay=delays[i]),
-               flexes[rows[i]], Outputs(trace=trace, summary=summary))
+               flexes[0 if shared else i], Outputs(trace=trace, summary=summary))
         ok = (summary[0, li.S_STATUS] == pl.STATUS_OK
               and summary[1, li.S_STATUS] == pl.STATUS_OK)
         pair_status[i, 0] = 1.0 if ok else 0.0
@@ -176,21 +171,22 @@ def _pairs(grid: FloatArray, winds: FloatArray, profiles: IntArray, columns: Int
         sp.superpose(trace, last, dt, beta_maxes[i], wind_factors[i], superposed[i])
         if with_loads:
             fl.pair_loads(trace, last, dt, superposed[i, sp.P_CRITICAL], ideal, load,
-                          scratch[t], loads[i])
+                          scratch, loads[i])
 
 
-@njit(cache=True, parallel=True, error_model="numpy")
-def _flights(grid: FloatArray, winds: FloatArray, profiles: IntArray, columns: IntArray,
-             scales: FloatArray, offsets: FloatArray, span: Span,
+@njit(cache=True, nogil=True, error_model="numpy")
+def _flights(start: int, stop: int, grid: FloatArray, winds: FloatArray, profiles: IntArray,
+             columns: IntArray, scales: FloatArray, offsets: FloatArray, span: Span,
              x0: FloatArray, which: IntArray, factors: FloatArray, beta_maxes: FloatArray,
              rate_limits: FloatArray, error_limit: float, actuator: int, omegas: FloatArray,
              zetas: FloatArray, delays: FloatArray, summaries: FloatArray, flexes: FloatArray,
              ) -> None:
-    """Flight k of sample ``which[k]`` at ``factors[k]``, ``beta_maxes[k]``, ``rate_limits[k]``."""
-    for k in prange(which.size):
+    """Flights start..stop: flight k of sample ``which[k]`` at ``factors[k]``,
+    ``beta_maxes[k]``, ``rate_limits[k]`` (serial, without the GIL, as ``_pairs``)."""
+    trace = np.empty((0, 1, 0))
+    for k in range(start, stop):
         i = which[k]
         scale, offset = _scaling(columns, scales[i], offsets[i])
-        trace = np.empty((0, 1, 0))
         li.fly(Coefficients(grid=grid, wind=winds[profiles[i]], scale=scale, offset=offset),
                span, Flights(x0=x0, wind_factors=factors[k:k + 1],
                              beta_maxes=beta_maxes[k:k + 1], rate_limits=rate_limits[k:k + 1],
@@ -204,14 +200,16 @@ def fly_samples(s: Samples, which: IntArray, factors: FloatArray, beta_maxes: Fl
                 rate_limits: FloatArray) -> FloatArray:
     """One flight per entry (sample ``which[k]``), in parallel: (len(which), N_SUMMARY)."""
     summaries = np.empty((which.size, li.N_SUMMARY))
-    if which.size:
-        _flights(s.grid, s.winds, s.profiles, s.columns, s.scales, s.offsets,
-                 Span(dt=float(s.dt), n_steps=int(s.n_steps)), s.x0,
-                 np.ascontiguousarray(which, dtype=np.int64),
-                 np.ascontiguousarray(factors, dtype=np.float64),
-                 np.ascontiguousarray(beta_maxes, dtype=np.float64),
-                 np.ascontiguousarray(rate_limits, dtype=np.float64), s.error_limit,
-                 s.actuator, s.omegas, s.zetas, s.delays, summaries, s.flex_rows())
+    span = Span(dt=float(s.dt), n_steps=int(s.n_steps))
+    which = np.ascontiguousarray(which, dtype=np.int64)
+    factors = np.ascontiguousarray(factors, dtype=np.float64)
+    beta_maxes = np.ascontiguousarray(beta_maxes, dtype=np.float64)
+    rate_limits = np.ascontiguousarray(rate_limits, dtype=np.float64)
+    flexes = s.flex_rows()
+    over_slices(lambda start, stop: _flights(
+        start, stop, s.grid, s.winds, s.profiles, s.columns, s.scales, s.offsets, span, s.x0,
+        which, factors, beta_maxes, rate_limits, s.error_limit, s.actuator, s.omegas,
+        s.zetas, s.delays, summaries, flexes), which.size)
     return summaries
 
 
@@ -223,11 +221,13 @@ def superposed_pairs(s: Samples) -> tuple[BoolArray, FloatArray, IntArray]:
     superposed = np.empty((n, sp.N_SUPERPOSED))
     loads = s.loads if s.load.size and s.loads.shape == (n, fl.N_LOADS) else np.empty(
         (0, fl.N_LOADS))
-    if n:
-        _pairs(s.grid, s.winds, s.profiles, s.columns, s.scales, s.offsets,
-               Span(dt=float(s.dt), n_steps=int(s.n_steps)), s.x0, s.wind_factors,
-               s.beta_maxes, s.actuator, s.omegas, s.zetas, s.delays, pair_status, superposed,
-               get_num_threads(), s.flex_rows(), s.load if loads.shape[0] else np.empty(0), loads)
+    span = Span(dt=float(s.dt), n_steps=int(s.n_steps))
+    flexes = s.flex_rows()
+    load = s.load if loads.shape[0] else np.empty(0)
+    over_slices(lambda start, stop: _pairs(
+        start, stop, s.grid, s.winds, s.profiles, s.columns, s.scales, s.offsets, span, s.x0,
+        s.wind_factors, s.beta_maxes, s.actuator, s.omegas, s.zetas, s.delays, pair_status,
+        superposed, flexes, load, loads), n)
     return pair_status[:, 0] == 1.0, superposed, pair_status[:, 1].astype(np.int64)
 
 

@@ -201,32 +201,24 @@ def run_campaign(plan: CampaignPlan, runs: int | None = None, chunk: int = DEFAU
     return result
 
 
-# The parts of the campaign's kernels ``compile_kernels`` compiles: the flights (the
-# superposition pairs, and the flights flown in full) and the stability screen (the
-# closed-loop eigenvalues of every run along the window, and RK4's step check).
-COMPILE_PARTS = ("flights", "screen")
-
-
-def compile_kernels(path: Path | str, part: str = "all") -> None:
+def compile_kernels(path: Path | str) -> None:
     """Compile the campaign's kernels for the analysis file at ``path`` into numba's cache
-    (or load them from it), by flying 4 of its runs: ``part`` "flights" (their
-    superposition pairs, and the same runs with a nozzle that saturates at once, a
-    thousandth of β_max, as the campaign flies saturated runs in full), "screen" (their
-    closed-loop eigenvalues at the screen times, and the step check) or "all". For a
-    process that compiles ahead of a campaign: ``reqtool verify`` after an install (one
-    process per part, beside its analysis), the test suite before its workers start."""
-    if part not in ("all", *COMPILE_PARTS):
-        raise ValueError(f"part must be 'all' or one of {COMPILE_PARTS}, not {part!r}")
+    (or load them from it), by flying 4 of its runs: first the stability screen (their
+    closed-loop eigenvalues at the screen times, and the step check), then the flights
+    (their superposition pairs, and the same runs with a nozzle that saturates at once, a
+    thousandth of β_max, as the campaign flies saturated runs in full). For a process that
+    compiles ahead of a campaign: ``reqtool verify`` after an install, beside its analysis
+    (which compiles the flight kernel first: by the time the flights' turn comes here, numba
+    loads it from the cache instead of compiling it twice), the test suite before its
+    workers start."""
     plan = campaign_plan(path)
     samples, _ = kernel_samples(plan, 0, 4)
     which = np.arange(samples.wind_factors.size, dtype=np.int64)
-    if part in ("all", "flights"):
-        ck.superposed_pairs(samples)
-        ck.fly_samples(samples, which, samples.wind_factors, samples.beta_maxes * 1e-3,
-                       samples.rate_limits)
-    if part in ("all", "screen"):
-        ck.window_unstable(samples, which)
-        ck.step_too_coarse(samples, which)
+    ck.window_unstable(samples, which)
+    ck.step_too_coarse(samples, which)
+    ck.superposed_pairs(samples)
+    ck.fly_samples(samples, which, samples.wind_factors, samples.beta_maxes * 1e-3,
+                   samples.rate_limits)
 
 
 def case_model(plan: CampaignPlan, index: int) -> tuple[FlightModel, float, dict[str, float]]:

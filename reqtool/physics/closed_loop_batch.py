@@ -33,12 +33,13 @@ import math
 
 import numpy as np
 import numpy.typing as npt
-from numba import njit, prange
+from numba import njit
 
 from reqtool.physics import linear_loop as ll
 from reqtool.physics.open_loop import MAX_PADE_ORDER
 from reqtool.physics.pitch_loop import INV_U, N_COLUMNS, FloatArray, U, linear_matrices
 from reqtool.physics.records import Actuator
+from reqtool.physics.threads import over_slices
 
 IntArray = npt.NDArray[np.int64]
 
@@ -141,19 +142,31 @@ def sample_rings(grid: FloatArray, rows: IntArray, columns: IntArray, scale: Flo
                 ring[n + p, n + q] = a_p[p, q]
 
 
-@njit(cache=True, parallel=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy")
+def ring_matrices_of(start: int, stop: int, grid: FloatArray, rows: IntArray,
+                     columns: IntArray, scales: FloatArray, offsets: FloatArray,
+                     samples: IntArray, actuator: int, omegas: FloatArray, zetas: FloatArray,
+                     delays: FloatArray, order: int, flexes: FloatArray, out: FloatArray,
+                     ) -> None:
+    """``ring_matrices`` for k in start..stop (serial, without the GIL)."""
+    for k in range(start, stop):
+        i = samples[k]
+        sample_rings(grid, rows, columns, scales[i], offsets[i],
+                     Actuator(model=actuator, omega=omegas[i], zeta=zetas[i], delay=delays[i]),
+                     order, flexes[i if flexes.shape[0] > 1 else 0], out[k])
+
+
 def ring_matrices(grid: FloatArray, rows: IntArray, columns: IntArray, scales: FloatArray,
                   offsets: FloatArray, samples: IntArray, actuator: int, omegas: FloatArray,
                   zetas: FloatArray, delays: FloatArray, order: int, flexes: FloatArray,
                   out: FloatArray) -> None:
     """``out[k, t]`` (n + m, n + m): ``sample_rings`` of sample ``samples[k]`` (its row of
     ``scales``, ``offsets``, ``omegas``, ``zetas``, ``delays`` and of ``flexes``, or the one
-    row of ``flexes`` every sample shares) at grid row ``rows[t]``."""
-    for k in prange(samples.size):
-        i = samples[k]
-        sample_rings(grid, rows, columns, scales[i], offsets[i],
-                     Actuator(model=actuator, omega=omegas[i], zeta=zetas[i], delay=delays[i]),
-                     order, flexes[i if flexes.shape[0] > 1 else 0], out[k])
+    row of ``flexes`` every sample shares) at grid row ``rows[t]``; slices of the samples
+    in parallel threads (``threads.over_slices``)."""
+    over_slices(lambda start, stop: ring_matrices_of(
+        start, stop, grid, rows, columns, scales, offsets, samples, actuator, omegas, zetas,
+        delays, order, flexes, out), samples.size)
 
 
 @njit(cache=True, error_model="numpy")
@@ -364,29 +377,41 @@ def eigenvalues(matrix: FloatArray, work: FloatArray, real: FloatArray,
     return hessenberg_eigenvalues(work, real, imag)
 
 
-@njit(cache=True, parallel=True, error_model="numpy")
-def ring_eigenvalues(grid: FloatArray, rows: IntArray, columns: IntArray, scales: FloatArray,
-                     offsets: FloatArray, samples: IntArray, actuator: int,
-                     omegas: FloatArray, zetas: FloatArray, delays: FloatArray, order: int,
-                     flexes: FloatArray, out: npt.NDArray[np.complex128]) -> None:
-    """``out[k, t]`` (n + m): the eigenvalues of ``ring_matrices``' matrix of sample
-    ``samples[k]`` at grid row ``rows[t]`` (NaN where the iteration did not converge)."""
+@njit(cache=True, nogil=True, error_model="numpy")
+def ring_eigenvalues_of(start: int, stop: int, grid: FloatArray, rows: IntArray,
+                        columns: IntArray, scales: FloatArray, offsets: FloatArray,
+                        samples: IntArray, actuator: int, omegas: FloatArray,
+                        zetas: FloatArray, delays: FloatArray, order: int, flexes: FloatArray,
+                        out: npt.NDArray[np.complex128]) -> None:
+    """``ring_eigenvalues`` for k in start..stop (serial, without the GIL)."""
     size = out.shape[2]
-    for k in prange(samples.size):
+    rings = np.empty((rows.size, size, size))
+    work = np.empty((size, size))
+    real = np.empty(size)
+    imag = np.empty(size)
+    for k in range(start, stop):
         i = samples[k]
-        rings = np.empty((rows.size, size, size))
         sample_rings(grid, rows, columns, scales[i], offsets[i],
                      Actuator(model=actuator, omega=omegas[i], zeta=zetas[i], delay=delays[i]),
                      order, flexes[i if flexes.shape[0] > 1 else 0], rings)
-        work = np.empty((size, size))
-        real = np.empty(size)
-        imag = np.empty(size)
         for t in range(rows.size):
             eigenvalues(rings[t], work, real, imag)
             for j in range(size):
                 out[k, t, j] = complex(real[j], imag[j])
 
 
+def ring_eigenvalues(grid: FloatArray, rows: IntArray, columns: IntArray, scales: FloatArray,
+                     offsets: FloatArray, samples: IntArray, actuator: int,
+                     omegas: FloatArray, zetas: FloatArray, delays: FloatArray, order: int,
+                     flexes: FloatArray, out: npt.NDArray[np.complex128]) -> None:
+    """``out[k, t]`` (n + m): the eigenvalues of ``ring_matrices``' matrix of sample
+    ``samples[k]`` at grid row ``rows[t]`` (NaN where the iteration did not converge);
+    slices of the samples in parallel threads (``threads.over_slices``)."""
+    over_slices(lambda start, stop: ring_eigenvalues_of(
+        start, stop, grid, rows, columns, scales, offsets, samples, actuator, omegas, zetas,
+        delays, order, flexes, out), samples.size)
+
+
 __all__ = ["balance", "dispersed_row", "eigenvalues", "hessenberg", "hessenberg_eigenvalues",
-           "pade_state_space", "ring_eigenvalues", "ring_matrices",
-           "sample_rings"]
+           "pade_state_space", "ring_eigenvalues", "ring_eigenvalues_of", "ring_matrices",
+           "ring_matrices_of", "sample_rings"]

@@ -345,23 +345,29 @@ def linear_matrices(row: FloatArray, actuator: Actuator, flex: FloatArray, a: Fl
     n = a.shape[0]
     unit, base, dx = work[0], work[1], work[2]
     free = Limits(beta_max=math.inf, rate_limit=math.inf)
-    still = Inputs(wind_factor=0.0, command=0.0)
     unit[:] = 0.0
-    base[:] = 0.0
-    loop_rates(unit, row, still, actuator, free, flex, base)
-    command_base = controller_command(unit, row, flex)
-    for j in range(n):
-        unit[j] = 1.0
+    command_base = 0.0
+    # j = -1: the zero state (the affine part); 0..n-1: the unit states; n: the unit
+    # command. One call site of each inlined function (each site costs compile time).
+    for j in range(-1, n + 1):
+        if 0 <= j < n:
+            unit[j] = 1.0
         dx[:] = 0.0
-        loop_rates(unit, row, still, actuator, free, flex, dx)
-        for i in range(n):
-            a[i, j] = dx[i] - base[i]
-        c[j] = controller_command(unit, row, flex) - command_base
-        unit[j] = 0.0
-    dx[:] = 0.0
-    loop_rates(unit, row, Inputs(wind_factor=0.0, command=1.0), actuator, free, flex, dx)
-    for i in range(n):
-        b[i] = dx[i] - base[i]
+        loop_rates(unit, row, Inputs(wind_factor=0.0, command=1.0 if j == n else 0.0),
+                   actuator, free, flex, dx)
+        command = controller_command(unit, row, flex)
+        if j < 0:
+            for i in range(n):
+                base[i] = dx[i]
+            command_base = command
+        elif j < n:
+            for i in range(n):
+                a[i, j] = dx[i] - base[i]
+            c[j] = command - command_base
+            unit[j] = 0.0
+        else:
+            for i in range(n):
+                b[i] = dx[i] - base[i]
 
 
 def linear_loop(row: FloatArray, actuator: int, omega: float, zeta: float,

@@ -23,16 +23,13 @@ from reqtool.verify.junit_evidence import JUnitReport, read_junit
 __all__ = ["AnalysisRecord", "ArtifactError", "ArtifactStore", "Progress", "resolve_artifact"]
 
 T = TypeVar("T")
-# The processes of ``_compile_campaign_alongside``: one part of the campaign's kernels
-# compiled into numba's cache for the file (``campaign.runner.compile_kernels``).
+# The second process of ``_compile_campaign_alongside``: the campaign's kernels compiled
+# into numba's cache for the file (``campaign.runner.compile_kernels``).
 _COMPILE_CAMPAIGN = ("import sys\n"
                      "from reqtool.physics.numba_blas_probe import skip_numba_blas_probe\n"
                      "skip_numba_blas_probe()\n"
                      "from reqtool.campaign.runner import compile_kernels\n"
-                     "compile_kernels(sys.argv[1], sys.argv[2])\n")
-# The parts, one process each (``campaign.runner.COMPILE_PARTS``, not imported here: that
-# would load the campaign for every verify).
-_COMPILE_PARTS = ("flights", "screen")
+                     "compile_kernels(sys.argv[1])\n")
 
 ANALYSIS_SUFFIXES = (".yaml", ".yml")
 EVIDENCE_SUFFIXES = (".csv",)
@@ -104,7 +101,7 @@ class ArtifactStore:
         self._relative: dict[Path, str] = {}
         self._root = root.resolve()
         self.cache = AnalysisCache(root, cache_dir)
-        self._companions: list[subprocess.Popen[bytes]] = []
+        self._companion: subprocess.Popen[bytes] | None = None
 
     def resolve(self, name: str) -> Path:
         """``resolve_artifact`` once per distinct name in a run."""
@@ -195,11 +192,13 @@ class ArtifactStore:
         begin = time.perf_counter()
         self._note(f"analyzing {key} (six steps{', plots' if self.plots else ''}) ...")
         from reqtool.analyze import load_analysis, run_analysis
+        from reqtool.analyze.spec import load_spec
         from reqtool.finite_json import finite_json
 
-        analysis = load_analysis(path, key)
-        if analysis.spec.dispersions is not None:
+        # the campaign's compile starts first: building the flight model compiles too
+        if load_spec(path, display=key)[0].dispersions is not None:
             self._compile_campaign_alongside(path)
+        analysis = load_analysis(path, key)
         inputs = self.cache.six_step_inputs(path, key, analysis)
         self.cache.reasons[f"analysis {key}"] = self.cache.why_rerun(
             key, "analysis", inputs, plots=self.plots)
@@ -222,25 +221,24 @@ class ArtifactStore:
 
     def _compile_campaign_alongside(self, path: Path) -> None:
         """After an install or an upgrade numba compiles the analysis's kernels and then the
-        campaign's, a minute or more in all; the campaign's are compiled here in more
-        processes while this one analyzes (one per part: the flights, the stability
-        screen; the compile itself is one core's work), and the campaign waits for them.
-        Nothing starts when they are in numba's cache already."""
+        campaign's; the campaign's are compiled here in a second process while this one
+        analyzes (on the other core; ``compile_kernels`` takes the stability screen first,
+        so that the flight kernel this process compiles first is in numba's cache when the
+        flights' turn comes), and the campaign waits for it. Nothing starts when they are in
+        numba's cache already."""
         from reqtool.campaign import kernel
         from reqtool.physics.jit_cache import kernels_cached
 
-        if self._companions or kernels_cached(kernel):
+        if self._companion is not None or kernels_cached(kernel):
             return
-        self._note(f"  compiling the campaign's kernels alongside, in {len(_COMPILE_PARTS)} "
-                   "more processes")
-        self._companions = [subprocess.Popen(
-            [sys.executable, "-c", _COMPILE_CAMPAIGN, str(path), part],
-            stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-            for part in _COMPILE_PARTS]
+        self._note("  compiling the campaign's kernels alongside, in a second process")
+        self._companion = subprocess.Popen(
+            [sys.executable, "-c", _COMPILE_CAMPAIGN, str(path)], stdin=subprocess.DEVNULL,
+            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 
     def _wait_for_companion(self) -> None:
-        for companion in self._companions:
-            companion.wait()  # a failure is ours to meet: we compile, as ever
+        if self._companion is not None:
+            self._companion.wait()  # its failure is ours to meet: we compile, as ever
 
     def _note(self, message: str) -> None:
         if self.progress is not None:

@@ -37,14 +37,7 @@ def test_kernels_cached_says_no_for_an_empty_cache_and_yes_once_compiled(tmp_pat
     assert kernel._pairs.signatures and kernel._flights.signatures
     from reqtool.physics import closed_loop_batch
 
-    assert closed_loop_batch.ring_eigenvalues.signatures  # and the stability screen's
-
-
-def test_compile_kernels_names_its_parts() -> None:
-    from reqtool.campaign.runner import compile_kernels
-
-    with pytest.raises(ValueError, match="flights"):
-        compile_kernels(ROOT / "analyses" / "vls1.yaml", "everything")
+    assert closed_loop_batch.ring_eigenvalues_of.signatures  # and the stability screen's
 
 
 class _Recorded:
@@ -74,13 +67,9 @@ def test_verify_compiles_the_campaign_alongside_only_when_it_is_not_cached(
     if cached:
         assert _Recorded.started == [] and _Recorded.waited == 0
         return
-    # one process per part of the campaign's kernels, for the file with dispersions
-    from reqtool.campaign.runner import COMPILE_PARTS
-
-    assert [command[4] for command in _Recorded.started] == list(COMPILE_PARTS)
-    for command in _Recorded.started:
-        assert command[:2] == [sys.executable, "-c"] and "compile_kernels" in command[2]
-        assert Path(command[3]) == (project / "analyses" / "vls1.yaml")
-    assert _Recorded.waited == len(COMPILE_PARTS)  # and the campaign waited for them
-    said = notes.index("  compiling the campaign's kernels alongside, in 2 more processes")
+    [command] = _Recorded.started  # one second process, for the file with dispersions
+    assert command[:2] == [sys.executable, "-c"] and "compile_kernels" in command[2]
+    assert Path(command[3]) == (project / "analyses" / "vls1.yaml")
+    assert _Recorded.waited == 1  # and the campaign waited for it
+    said = notes.index("  compiling the campaign's kernels alongside, in a second process")
     assert said < next(i for i, n in enumerate(notes) if n.startswith("campaign of"))
