@@ -35,6 +35,9 @@ def test_kernels_cached_says_no_for_an_empty_cache_and_yes_once_compiled(tmp_pat
     compile_kernels(ROOT / "analyses" / "vls1.yaml")
     assert kernels_cached(kernel)  # all of them: the pairs and the saturated flights'
     assert kernel._pairs.signatures and kernel._flights.signatures
+    from reqtool.physics import closed_loop_batch
+
+    assert closed_loop_batch.ring_eigenvalues_of.signatures  # and the stability screen's
 
 
 class _Recorded:
