@@ -192,11 +192,13 @@ class ArtifactStore:
         begin = time.perf_counter()
         self._note(f"analyzing {key} (six steps{', plots' if self.plots else ''}) ...")
         from reqtool.analyze import load_analysis, run_analysis
+        from reqtool.analyze.spec import load_spec
         from reqtool.finite_json import finite_json
 
-        analysis = load_analysis(path, key)
-        if analysis.spec.dispersions is not None:
+        # the campaign's compile starts first: building the flight model compiles too
+        if load_spec(path, display=key)[0].dispersions is not None:
             self._compile_campaign_alongside(path)
+        analysis = load_analysis(path, key)
         inputs = self.cache.six_step_inputs(path, key, analysis)
         self.cache.reasons[f"analysis {key}"] = self.cache.why_rerun(
             key, "analysis", inputs, plots=self.plots)
@@ -219,9 +221,11 @@ class ArtifactStore:
 
     def _compile_campaign_alongside(self, path: Path) -> None:
         """After an install or an upgrade numba compiles the analysis's kernels and then the
-        campaign's, a minute or more each; the campaign's are compiled here in a second
-        process while this one analyzes (on another core), and the campaign waits for it.
-        Nothing starts when they are in numba's cache already."""
+        campaign's; the campaign's are compiled here in a second process while this one
+        analyzes (on the other core; ``compile_kernels`` takes the stability screen first,
+        so that the flight kernel this process compiles first is in numba's cache when the
+        flights' turn comes), and the campaign waits for it. Nothing starts when they are in
+        numba's cache already."""
         from reqtool.campaign import kernel
         from reqtool.physics.jit_cache import kernels_cached
 
