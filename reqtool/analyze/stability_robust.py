@@ -39,6 +39,7 @@ from reqtool.analyze.stability import (
     FrozenLoop,
     StabilityPoint,
     evaluate_point,
+    evaluate_points,
 )
 from reqtool.analyze.stability_spec import ModeUncertainty, StabilityCriteria
 from reqtool.physics import pitch_loop as pl
@@ -193,6 +194,16 @@ class _Search:
                                                     disk=False), _modes_hz(placed))
         return self.cache[placement][0]
 
+    def evaluate(self, placements: list[Placement]) -> None:
+        """The placements not evaluated yet, in one batch (``evaluate_points``: each
+        point is the one ``point`` gives it alone)."""
+        todo = [p for p in dict.fromkeys(placements) if p not in self.cache]
+        placed = [placed_loop(self.loop, p) for p in todo]
+        found = evaluate_points([(q, self.actuator) for q in placed], self.criteria,
+                                disk=False)
+        for p, q, point in zip(todo, placed, found, strict=True):
+            self.cache[p] = (point, _modes_hz(q))
+
     def value(self, placement: Placement, name: str) -> float:
         return metric(self.point(placement), name)
 
@@ -231,9 +242,8 @@ def robust_point(loop: FrozenLoop, actuator: ActuatorCase, criteria: StabilityCr
     low_damping = 1.0 - y
     grid = [float(v) for v in np.linspace(1.0 - x, 1.0 + x, GRID_POINTS)] if x > 0 else [1.0]
     base: Placement = tuple((1.0, 1.0) for _ in range(count))
-    for index in range(count):
-        for f in grid:
-            search.point(_with(base, index, f, low_damping))
+    search.evaluate([_with(base, index, f, low_damping)
+                     for index in range(count) for f in grid])
     for name in METRICS:
         current: Placement = tuple(
             (_worst_factor(search, grid, base, i, low_damping, name), low_damping)
