@@ -14,20 +14,25 @@ and the criteria's slack):
 1. a grid per mode: ``GRID_POINTS`` frequency factors over [1 - x, 1 + x] at the lowest
    damping, the other modes nominal (shared by every quantity);
 2. for each quantity, every mode at its own worst grid point together, then, mode by mode,
-   a golden-section refinement of its frequency between the neighbouring grid points (the
-   other modes held where they are), then its damping at both ends of its range;
+   a refinement of its frequency (the other modes held where they are): ``REFINE_LEVELS``
+   levels of ``REFINE_POINTS`` factors evenly spread within one spacing of the worst so far,
+   each level's spacing 0.4 times the last (the grid's, then 0.4, 0.16, 0.064 of it), then
+   its damping at both ends of its range;
 3. the worst of every placement evaluated is the result for that quantity. A placement at
    which the closed loop is unstable is the worst result of all: it is reported (time,
    placement, eigenvalue), and the robust margins of that time do not exist.
 
 The search is a grid plus local refinement, not a proof: a worse placement between grid
 points that no refinement reaches is possible (``GRID_POINTS`` sets the density).
+
+Every step is one batch over every frozen time and every quantity (``evaluate_points``, the
+campaign's batched margins): a placed loop costs about 1.2 ms there against 6 ms alone, so
+the search's ~500 placed loops of VLS-1 cost what a hundred would one by one.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -38,20 +43,19 @@ from reqtool.analyze.stability import (
     ActuatorCase,
     FrozenLoop,
     StabilityPoint,
-    evaluate_point,
     evaluate_points,
 )
 from reqtool.analyze.stability_spec import ModeUncertainty, StabilityCriteria
 from reqtool.physics import pitch_loop as pl
 
 GRID_POINTS = 9  # frequency factors per mode, over [1 - x, 1 + x]
-GOLDEN_STEPS = 6  # golden-section steps of the local refinement (bracket × 0.618^6)
+REFINE_POINTS = 4  # frequency factors per level of the local refinement
+REFINE_LEVELS = 3  # levels: each within one spacing of the last one's worst (× 0.4)
 METRICS = ("gain_margin_low_db", "gain_margin_high_db", "phase_margin_deg",
            "bending_gain_margin_db", "slack")
 RESULT_NAMES = ("min_gain_margin_db", "min_gain_margin_low_db", "min_gain_margin_high_db",
                 "min_phase_margin_deg", "min_bending_gain_margin_db")
 UNSTABLE_KEY = "stability.robust.unstable"  # in ``values()``: a placement is unstable
-_GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
 
 Placement = tuple[tuple[float, float], ...]  # per mode: (frequency factor, damping factor)
 
@@ -178,34 +182,33 @@ def placement_text(case: WorstCase) -> str:
 
 
 class _Search:
-    """Evaluations of one frozen loop's placements, each once (cached by placement)."""
+    """The placements of one frozen loop evaluated so far, each once (by placement)."""
 
-    def __init__(self, loop: FrozenLoop, actuator: ActuatorCase, criteria: StabilityCriteria,
-                 nominal: StabilityPoint) -> None:
-        self.loop, self.actuator, self.criteria = loop, actuator, criteria
+    def __init__(self, loop: FrozenLoop, nominal: StabilityPoint) -> None:
+        self.loop = loop
         self.cache: dict[Placement, tuple[StabilityPoint, list[tuple[float, float]]]] = {}
         identity: Placement = tuple((1.0, 1.0) for _ in loop.modes)
         self.cache[identity] = (nominal, _modes_hz(loop))
 
-    def point(self, placement: Placement) -> StabilityPoint:
-        if placement not in self.cache:
-            placed = placed_loop(self.loop, placement)
-            self.cache[placement] = (evaluate_point(placed, self.actuator, self.criteria,
-                                                    disk=False), _modes_hz(placed))
-        return self.cache[placement][0]
-
-    def evaluate(self, placements: list[Placement]) -> None:
-        """The placements not evaluated yet, in one batch (``evaluate_points``: each
-        point is the one ``point`` gives it alone)."""
-        todo = [p for p in dict.fromkeys(placements) if p not in self.cache]
-        placed = [placed_loop(self.loop, p) for p in todo]
-        found = evaluate_points([(q, self.actuator) for q in placed], self.criteria,
-                                disk=False)
-        for p, q, point in zip(todo, placed, found, strict=True):
-            self.cache[p] = (point, _modes_hz(q))
-
     def value(self, placement: Placement, name: str) -> float:
-        return metric(self.point(placement), name)
+        return metric(self.cache[placement][0], name)
+
+    def best(self, current: Placement, index: int, name: str) -> Placement:
+        """The worst for ``name`` of the placements evaluated that place every mode but
+        ``index`` as ``current`` does."""
+        return min((p for p in self.cache if _same_but(p, current, index)),
+                   key=lambda p: self.value(p, name), default=current)
+
+
+def _evaluate(requests: list[tuple[_Search, Placement]], actuator: ActuatorCase,
+              criteria: StabilityCriteria) -> None:
+    """The placements not evaluated yet, of every frozen loop, in one batch
+    (``evaluate_points``: each point is the one ``evaluate_point`` gives it alone)."""
+    todo = list(dict.fromkeys((s, p) for s, p in requests if p not in s.cache))
+    placed = [placed_loop(s.loop, p) for s, p in todo]
+    found = evaluate_points([(q, actuator) for q in placed], criteria, disk=False)
+    for (s, p), q, point in zip(todo, placed, found, strict=True):
+        s.cache[p] = (point, _modes_hz(q))
 
 
 def _with(placement: Placement, index: int, f: float | None = None,
@@ -215,56 +218,54 @@ def _with(placement: Placement, index: int, f: float | None = None,
     return (*placement[:index], item, *placement[index + 1:])
 
 
-def _golden(function: Callable[[float], float], low: float, high: float) -> None:
-    """Golden-section steps towards a minimum of ``function`` in [low, high] (the caller
-    keeps every value it computes; the minimiser is read from there)."""
-    a, b = low, high
-    c, d = b - _GOLDEN * (b - a), a + _GOLDEN * (b - a)
-    fc, fd = function(c), function(d)
-    for _ in range(GOLDEN_STEPS):
-        if fc <= fd:
-            b, d, fd = d, c, fc
-            c = b - _GOLDEN * (b - a)
-            fc = function(c)
-        else:
-            a, c, fc = c, d, fd
-            d = a + _GOLDEN * (b - a)
-            fd = function(d)
-
-
-def robust_point(loop: FrozenLoop, actuator: ActuatorCase, criteria: StabilityCriteria,
-                 nominal: StabilityPoint, uncertainty: tuple[float, float]) -> RobustPoint:
-    """The worst placements of the modes of one frozen loop (see the module's docstring);
-    ``uncertainty`` is (x, y) as fractions."""
+def _search(searches: list[_Search], actuator: ActuatorCase, criteria: StabilityCriteria,
+            uncertainty: tuple[float, float]) -> None:
+    """The steps of the module's docstring, for every frozen loop and every quantity at
+    once: each step's placements are one batch."""
     x, y = uncertainty
-    search = _Search(loop, actuator, criteria, nominal)
-    count = len(loop.modes)
+    count = len(searches[0].loop.modes)
     low_damping = 1.0 - y
     grid = [float(v) for v in np.linspace(1.0 - x, 1.0 + x, GRID_POINTS)] if x > 0 else [1.0]
+    spacing = grid[1] - grid[0] if len(grid) > 1 else 0.0
     base: Placement = tuple((1.0, 1.0) for _ in range(count))
-    search.evaluate([_with(base, index, f, low_damping)
-                     for index in range(count) for f in grid])
-    for name in METRICS:
-        current: Placement = tuple(
-            (_worst_factor(search, grid, base, i, low_damping, name), low_damping)
-            for i in range(count))
-        for index in range(count):
-            if x > 0:
-                at = grid.index(current[index][0])
-                low, high = grid[max(at - 1, 0)], grid[min(at + 1, len(grid) - 1)]
-                here = current
+    _evaluate([(s, _with(base, i, f, low_damping)) for s in searches
+               for i in range(count) for f in grid], actuator, criteria)
+    keys = [(s, name) for s in searches for name in METRICS]
 
-                def along(f: float, i: int = index, p: Placement = here,
-                          n: str = name) -> float:
-                    return search.value(_with(p, i, f), n)
+    def worst_factor(s: _Search, index: int, name: str) -> float:
+        """The grid's frequency factor of mode ``index`` worst for ``name``."""
+        return min(grid, key=lambda f: s.value(_with(base, index, f, low_damping), name))
 
-                _golden(along, low, high)
-                current = min((p for p in search.cache if _same_but(p, current, index)),
-                              key=lambda p: search.value(p, name), default=current)
-            for d in (low_damping, 1.0):
-                search.point(_with(current, index, d=d))
-            current = min((p for p in search.cache if _same_but(p, current, index)),
-                          key=lambda p: search.value(p, name), default=current)
+    current: dict[tuple[_Search, str], Placement] = {
+        (s, name): tuple((worst_factor(s, i, name), low_damping) for i in range(count))
+        for s, name in keys}
+    _evaluate([(s, current[s, name]) for s, name in keys], actuator, criteria)
+    for index in range(count):
+        # the frequency: REFINE_LEVELS batches of REFINE_POINTS, each level within one
+        # spacing of the last one's worst, starting with the grid's spacing
+        width = spacing
+        for _ in range(REFINE_LEVELS if x > 0 else 0):
+            step = 2.0 * width / (REFINE_POINTS + 1)
+            requests = []
+            for s, name in keys:
+                centre = current[s, name][index][0]
+                requests += [(s, _with(current[s, name], index, f)) for f in
+                             (centre - width + step * k for k in range(1, REFINE_POINTS + 1))
+                             if 1.0 - x - 1e-12 <= f <= 1.0 + x + 1e-12]
+            _evaluate(requests, actuator, criteria)
+            for s, name in keys:
+                current[s, name] = s.best(current[s, name], index, name)
+            width = step
+        # then its damping at both ends of its range
+        _evaluate([(s, _with(current[s, name], index, d=d)) for s, name in keys
+                   for d in (low_damping, 1.0)], actuator, criteria)
+        for s, name in keys:
+            current[s, name] = s.best(current[s, name], index, name)
+
+
+def _result(search: _Search) -> RobustPoint:
+    """The worst placement of each quantity, and the most unstable one, of one frozen loop."""
+    nominal = search.cache[tuple((1.0, 1.0) for _ in search.loop.modes)][0]
     worst: dict[str, WorstCase] = {}
     stable = [p for p, item in search.cache.items() if item[0].has_margins]
     for name in METRICS:  # the nominal placement has margins: ``stable`` is not empty
@@ -278,13 +279,19 @@ def robust_point(loop: FrozenLoop, actuator: ActuatorCase, criteria: StabilityCr
     if unstable:
         placement, (point, modes) = max(unstable, key=lambda u: u[1][0].max_eigenvalue_real)
         found = WorstCase("unstable", None, placement, point, modes)
-    return RobustPoint(loop.time, nominal, worst, found, len(search.cache), list(search.cache))
+    return RobustPoint(search.loop.time, nominal, worst, found, len(search.cache),
+                       list(search.cache))
 
 
-def _worst_factor(search: _Search, grid: list[float], base: Placement, index: int,
-                  damping: float, name: str) -> float:
-    """The grid's frequency factor of mode ``index`` worst for ``name``."""
-    return min(grid, key=lambda f: search.value(_with(base, index, f, damping), name))
+def robust_points(loops: list[FrozenLoop], nominals: list[StabilityPoint],
+                  actuator: ActuatorCase, criteria: StabilityCriteria,
+                  uncertainty: tuple[float, float]) -> list[RobustPoint]:
+    """The worst placements of the modes of each frozen loop (see the module's docstring;
+    each nominal point must have margins); ``uncertainty`` is (x, y) as fractions."""
+    searches = [_Search(loop, nominal) for loop, nominal in zip(loops, nominals, strict=True)]
+    if searches:
+        _search(searches, actuator, criteria, uncertainty)
+    return [_result(s) for s in searches]
 
 
 def _same_but(p: Placement, q: Placement, index: int) -> bool:
@@ -297,11 +304,12 @@ def run_robust(loops: list[FrozenLoop], points: list[StabilityPoint], actuator: 
     """``stability.robust`` over the frozen times whose nominal loop has margins."""
     x, y = uncertainty.frequency.value / 100.0, uncertainty.damping.value / 100.0
     result = RobustResult(x, y, [])
-    for loop, point in zip(loops, points, strict=True):
-        if not point.has_margins:
-            result.skipped_times_s.append(loop.time)
-            continue
-        result.points.append(robust_point(loop, actuator, criteria, point, (x, y)))
+    searched = [(loop, point) for loop, point in zip(loops, points, strict=True)
+                if point.has_margins]
+    result.skipped_times_s = [loop.time for loop, point in zip(loops, points, strict=True)
+                              if not point.has_margins]
+    result.points = robust_points([loop for loop, _ in searched],
+                                  [point for _, point in searched], actuator, criteria, (x, y))
     if result.skipped_times_s:
         result.reasons["skipped"] = (
             "the nominal closed loop is unstable at t = "
@@ -339,4 +347,4 @@ def robust_json(result: RobustResult) -> dict[str, Any]:
 
 
 __all__ = ["METRICS", "RESULT_NAMES", "UNSTABLE_KEY", "RobustPoint", "RobustResult",
-           "WorstCase", "placed_loop", "robust_json", "robust_point", "run_robust"]
+           "WorstCase", "placed_loop", "robust_json", "robust_points", "run_robust"]
