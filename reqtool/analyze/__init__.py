@@ -105,14 +105,16 @@ class AnalysisResult:
         return values
 
 
-def load_analysis(path: Path | str, display: str | None = None) -> LoadedAnalysis:
-    """Validate an analysis file and build its flight model (SourceError on bad input)."""
+def load_analysis(path: Path | str, display: str | None = None, *,
+                  read: tuple[AnalysisSpec, LoadedYaml] | None = None) -> LoadedAnalysis:
+    """Validate an analysis file and build its flight model (SourceError on bad input);
+    ``read`` is the file's ``spec.load_spec`` when the caller has it already."""
     from reqtool.analyze.dispersions import check_dispersions
     from reqtool.analyze.flight import build_flight
     from reqtool.analyze.spec import load_spec
 
     path = Path(path)
-    spec, loaded = load_spec(path, display=display)
+    spec, loaded = read if read is not None else load_spec(path, display=display)
     if spec.dispersions is not None:
         check_dispersions(spec, loaded)
     model = build_flight(spec, loaded, path.parent)

@@ -196,9 +196,10 @@ class ArtifactStore:
         from reqtool.finite_json import finite_json
 
         # the campaign's compile starts first: building the flight model compiles too
-        if load_spec(path, display=key)[0].dispersions is not None:
+        read = load_spec(path, display=key)
+        if read[0].dispersions is not None:
             self._compile_campaign_alongside(path)
-        analysis = load_analysis(path, key)
+        analysis = load_analysis(path, key, read=read)
         inputs = self.cache.six_step_inputs(path, key, analysis)
         self.cache.reasons[f"analysis {key}"] = self.cache.why_rerun(
             key, "analysis", inputs, plots=self.plots)
