@@ -4,10 +4,11 @@ session from the npm registry into a scratch folder, never assumed present."""
 from __future__ import annotations
 
 import shutil
-import subprocess
 from pathlib import Path
 
 import pytest
+
+from tests.processes import run_tool
 
 
 def npm_install(tmp_path_factory: pytest.TempPathFactory, package: str, purpose: str,
@@ -19,8 +20,8 @@ def npm_install(tmp_path_factory: pytest.TempPathFactory, package: str, purpose:
         pytest.fail(f"Node.js and npm are needed to {purpose} (Debian: apt-get install "
                     "nodejs npm)")
     folder = tmp_path_factory.mktemp(package.rsplit("@", 1)[0].lstrip("@").replace("/", "-"))
-    installed = subprocess.run(
+    installed = run_tool(
         [npm, "install", "--no-save", "--no-audit", "--no-fund", "--prefix", str(folder),
-         package], capture_output=True, text=True, timeout=timeout, check=False)
+         package], timeout=timeout)
     assert installed.returncode == 0, installed.stdout + installed.stderr
     return folder, node

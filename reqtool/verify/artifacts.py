@@ -31,6 +31,9 @@ _COMPILE_CAMPAIGN = ("import sys\n"
                      "from reqtool.campaign.runner import compile_kernels\n"
                      "compile_kernels(sys.argv[1])\n")
 
+# At most this long the campaign waits for the compile process (it takes 20-40 s).
+COMPANION_WAIT_S = 300
+
 ANALYSIS_SUFFIXES = (".yaml", ".yml")
 EVIDENCE_SUFFIXES = (".csv",)
 
@@ -238,8 +241,18 @@ class ArtifactStore:
             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 
     def _wait_for_companion(self) -> None:
-        if self._companion is not None:
-            self._companion.wait()  # its failure is ours to meet: we compile, as ever
+        """Until the compile process ends (its failure is ours to meet: this process
+        compiles what is missing, as ever); one that is still at work after
+        ``COMPANION_WAIT_S`` is stopped, and this process compiles."""
+        if self._companion is None:
+            return
+        try:
+            self._companion.wait(timeout=COMPANION_WAIT_S)
+        except subprocess.TimeoutExpired:
+            self._companion.kill()
+            self._companion.wait()
+            self._note(f"  the second compile process did not finish in {COMPANION_WAIT_S} s"
+                       " and was stopped; compiling here")
 
     def _note(self, message: str) -> None:
         if self.progress is not None:

@@ -25,6 +25,7 @@ import yaml
 from tests.conftest import REQUIREMENTS, ROOT
 from tests.docs.github_sarif_rules import github_problems
 from tests.npm_tools import npm_install
+from tests.processes import run_tool
 
 Cli = Callable[..., tuple[int, str, str]]
 WORKFLOW = ROOT / "docs" / "examples" / "github-actions" / "reqtool.yml"
@@ -53,8 +54,7 @@ def actionlint(tmp_path_factory: pytest.TempPathFactory) -> Lint:
     def lint(text: str) -> list[dict[str, Any]]:
         target = folder / "workflow.yml"
         target.write_text(text, encoding="utf-8")
-        done = subprocess.run([node, str(runner), package, str(target)], capture_output=True,
-                              text=True, timeout=120, check=False)
+        done = run_tool([node, runner, package, target], timeout=120)
         assert done.returncode == 0, done.stderr
         found: list[dict[str, Any]] = json.loads(done.stdout)
         return found

@@ -15,7 +15,6 @@ import json
 import os
 import shutil
 import stat
-import subprocess
 from collections import defaultdict
 from collections.abc import Callable
 from pathlib import Path
@@ -26,6 +25,7 @@ import pytest
 from tests.conftest import REQUIREMENTS, ROOT
 from tests.docs.test_ci_formats import MUTATIONS, mutated, nested_project, unreadable_project
 from tests.npm_tools import npm_install
+from tests.processes import run_tool
 
 Cli = Callable[..., tuple[int, str, str]]
 MULTITOOL = "@microsoft/sarif-multitool@5.7.0"
@@ -54,20 +54,18 @@ MULTITOOL_SKIPS = {
 def validate(tmp_path_factory: pytest.TempPathFactory) -> Validate:
     folder, node = npm_install(tmp_path_factory, MULTITOOL, "install the SARIF multitool",
                                timeout=600)
-    located = subprocess.run([node, "-p", "require('@microsoft/sarif-multitool')"],
-                             cwd=folder, capture_output=True, text=True, timeout=60, check=True)
+    located = run_tool([node, "-p", "require('@microsoft/sarif-multitool')"], cwd=folder,
+                       timeout=60, check=True)
     binary = Path(located.stdout.strip())
     binary.chmod(binary.stat().st_mode | stat.S_IXUSR)  # npm may skip its postinstall chmod
     out = folder / "validation.sarif"
 
     def run(files: list[Path]) -> dict[str, set[tuple[str, str]]]:
         """(rule, level) of every result, by the name of the file validated."""
-        done = subprocess.run(
-            [str(binary), "validate", *map(str, files), "--rule-kind", "Sarif;Ghas",
-             "--config", str(POLICY), "--level", "Error;Warning;Note", "--output", str(out),
-             "--log", "ForceOverwrite"],
-            capture_output=True, text=True, timeout=300, check=False,
-            env={**os.environ, "DOTNET_CLI_TELEMETRY_OPTOUT": "1"})
+        done = run_tool(
+            [binary, "validate", *files, "--rule-kind", "Sarif;Ghas", "--config", POLICY,
+             "--level", "Error;Warning;Note", "--output", out, "--log", "ForceOverwrite"],
+            timeout=300, env={**os.environ, "DOTNET_CLI_TELEMETRY_OPTOUT": "1"})
         assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
         log = json.loads(out.read_text(encoding="utf-8-sig"))
         found: dict[str, set[tuple[str, str]]] = defaultdict(set)

@@ -10,13 +10,13 @@ from __future__ import annotations
 import json
 import os
 import shutil
-import subprocess
 import zipfile
 from pathlib import Path
 
 import pytest
 
 from tests.lsp.lsp_client import REQTOOL, LspClient
+from tests.processes import run_tool
 
 REPO = Path(__file__).resolve().parents[2]
 EXTENSION = REPO / "editors" / "vscode"
@@ -75,15 +75,15 @@ def built(tmp_path_factory: pytest.TempPathFactory) -> Path:
     _, npm = _node_tools()
     folder = tmp_path_factory.mktemp("vscode") / "reqtool"
     shutil.copytree(EXTENSION, folder, ignore=shutil.ignore_patterns("node_modules", "*.vsix"))
-    subprocess.run([npm, "ci", "--no-audit", "--no-fund", "--loglevel=error"], cwd=folder,
-                   check=True, capture_output=True, timeout=600)
+    run_tool([npm, "ci", "--no-audit", "--no-fund", "--loglevel=error"], cwd=folder,
+             check=True, timeout=600)
     return folder
 
 
 def test_vsce_packages_the_extension_with_its_language_client(built: Path) -> None:
     vsix = built / "reqtool.vsix"
-    done = subprocess.run([str(built / "node_modules" / ".bin" / "vsce"), "package", "--out",
-                           str(vsix)], cwd=built, capture_output=True, text=True, timeout=300)
+    done = run_tool([built / "node_modules" / ".bin" / "vsce", "package", "--out", vsix],
+                    cwd=built, timeout=300)
     assert done.returncode == 0, done.stdout + done.stderr
     with zipfile.ZipFile(vsix) as archive:
         names = set(archive.namelist())
@@ -98,8 +98,7 @@ def test_vsce_packages_the_extension_with_its_language_client(built: Path) -> No
 def test_the_extension_starts_reqtool_lsp_over_stdio_and_it_answers(built: Path,
                                                                      tmp_path: Path) -> None:
     node, _ = _node_tools()
-    done = subprocess.run([node, "-e", WIRING, REQTOOL], cwd=built, capture_output=True,
-                          text=True, check=True, timeout=60)
+    done = run_tool([node, "-e", WIRING, REQTOOL], cwd=built, check=True, timeout=60)
     recorded = json.loads(done.stdout)
     run = recorded["serverOptions"]["run"]
     assert recorded["started"] and recorded["subscriptions"] == 1

@@ -15,6 +15,7 @@ from reqtool.exchange.field_mapping import build_field_map
 from reqtool.exchange.imported import ImportedDocument
 from reqtool.exchange.importing import convert_file
 from reqtool.load.yaml_reader import read_yaml
+from tests.processes import run_tool
 
 Cli = Callable[..., tuple[int, str, str]]
 SAMPLES = Path(__file__).parents[1] / "data" / "reqif-samples"
@@ -274,7 +275,6 @@ def test_strictdoc_reads_the_export(tmp_path: Path, cli: Cli, write: Any) -> Non
     """StrictDoc's own ReqIF import (``strictdoc convert x.reqif DIR``) reads what reqtool
     writes: the nested requirements and their statements arrive in its .sdoc."""
     import shutil
-    import subprocess
     import sys
 
     pytest.importorskip("strictdoc")
@@ -284,9 +284,8 @@ def test_strictdoc_reads_the_export(tmp_path: Path, cli: Cli, write: Any) -> Non
     out = tmp_path / "x.reqif"
     status, _, err = cli("export", "--reqif", str(source), "-o", str(out))
     assert status == 0, err
-    run = subprocess.run([strictdoc, "convert", "--output-format", "sdoc", str(out),
-                          str(tmp_path / "sdoc")],
-                         capture_output=True, text=True, timeout=120, check=False)
+    run = run_tool([strictdoc, "convert", "--output-format", "sdoc", out, tmp_path / "sdoc"],
+                   timeout=120)
     assert run.returncode == 0, (run.stdout + run.stderr)[-2000:]
     text = "".join(p.read_text(encoding="utf-8") for p in (tmp_path / "sdoc").rglob("*.sdoc"))
     for statement in ("The actuator shall move.", "It shall move fast.", "It shall stop."):

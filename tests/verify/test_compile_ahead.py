@@ -47,9 +47,25 @@ class _Recorded:
     def __init__(self, command: list[str], **_: Any) -> None:
         _Recorded.started.append(command)
 
-    def wait(self) -> int:
+    def wait(self, timeout: float | None = None) -> int:
         _Recorded.waited += 1
         return 0
+
+
+class _Hung(_Recorded):
+    """A compile process that never ends: waited for in bounded time, then killed."""
+
+    timeouts: ClassVar[list[float | None]] = []
+    killed = 0
+
+    def wait(self, timeout: float | None = None) -> int:
+        _Hung.timeouts.append(timeout)
+        if _Hung.killed == 0:
+            raise subprocess.TimeoutExpired("compile", timeout or 0.0)
+        return -9
+
+    def kill(self) -> None:
+        _Hung.killed += 1
 
 
 @pytest.mark.parametrize("cached", [False, True])
@@ -73,3 +89,20 @@ def test_verify_compiles_the_campaign_alongside_only_when_it_is_not_cached(
     assert _Recorded.waited == 1  # and the campaign waited for it
     said = notes.index("  compiling the campaign's kernels alongside, in a second process")
     assert said < next(i for i, n in enumerate(notes) if n.startswith("campaign of"))
+
+
+def test_a_compile_process_that_hangs_is_stopped_and_the_campaign_runs(
+        project: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    shutil.rmtree(project / "out")
+    monkeypatch.setattr(_Recorded, "started", [])
+    monkeypatch.setattr(_Hung, "timeouts", [])
+    monkeypatch.setattr(_Hung, "killed", 0)
+    monkeypatch.setattr(artifacts.subprocess, "Popen", _Hung)
+    monkeypatch.setattr("reqtool.physics.jit_cache.kernels_cached", lambda module: False)
+    notes: list[str] = []
+    result = verify_project([project / "requirements"], plots=False,
+                            progress=artifacts.Progress(notes.append))
+    assert result.campaigns_run == 1 and len(_Recorded.started) == 1
+    assert _Hung.timeouts[0] == artifacts.COMPANION_WAIT_S and _Hung.killed == 1
+    assert (f"  the second compile process did not finish in {artifacts.COMPANION_WAIT_S} s"
+            " and was stopped; compiling here") in notes

@@ -17,6 +17,7 @@ import pytest
 from reqtool.verify.junit_evidence import read_junit
 from reqtool.verify.runner import verify_project
 from tests.conftest import ROOT
+from tests.processes import run_tool
 
 DATA = ROOT / "tests" / "data" / "junit"
 SUREFIRE = DATA / "TEST-io.olamy.AlwaysFailTest.xml"
@@ -75,10 +76,8 @@ def ctest_xml(tmp_path_factory: pytest.TempPathFactory) -> Path:
     folder = tmp_path_factory.mktemp("ctest-rig")
     (folder / "src").mkdir()
     (folder / "src" / "CMakeLists.txt").write_text(CMAKE, encoding="utf-8")
-    subprocess.run(["cmake", "-S", "src", "-B", "build"], cwd=folder, check=True,
-                   capture_output=True, timeout=120)
-    subprocess.run(["ctest", "--output-junit", "ctest.xml"], cwd=folder / "build",
-                   capture_output=True, check=False, timeout=120)
+    run_tool(["cmake", "-S", "src", "-B", "build"], cwd=folder, check=True, timeout=120)
+    run_tool(["ctest", "--output-junit", "ctest.xml"], cwd=folder / "build", timeout=120)
     out = folder / "build" / "ctest.xml"
     assert out.is_file()
     return out

@@ -15,6 +15,8 @@ from pathlib import Path
 
 import pytest
 
+from tests.processes import run_tool
+
 Cli = Callable[..., tuple[int, str, str]]
 
 
@@ -133,10 +135,9 @@ def test_libreoffice_reads_the_headings_as_the_outline(project: Path, cli: Cli,
     monkeypatch.chdir(project)
     cli("report", "--no-plots", "--format", "docx")
     out = tmp_path / "pdf"
-    subprocess.run([soffice, f"-env:UserInstallation={(tmp_path / 'profile').as_uri()}",
-                    "--headless", "--convert-to", "pdf", "--outdir", str(out),
-                    str(project / "out" / "vcrm.docx")], check=True, capture_output=True,
-                   timeout=180)
+    run_tool([soffice, f"-env:UserInstallation={(tmp_path / 'profile').as_uri()}",
+              "--headless", "--convert-to", "pdf", "--outdir", out,
+              project / "out" / "vcrm.docx"], check=True, timeout=180)
     pdf = (out / "vcrm.pdf").read_bytes()
     assert pdf.startswith(b"%PDF-")
     bookmarks = _pdf_bookmarks(pdf)
