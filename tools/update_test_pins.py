@@ -79,6 +79,7 @@ PINS = (
     _python("types-PyYAML"),
     _python("import-linter"),
     _python("pytest-xdist"),
+    _python("pytest-timeout"),
     Pin("npm", "actionlint", ROOT / "tests" / "docs" / "test_ci_workflow.py",
         'ACTIONLINT = "actionlint@{version}"'),
     Pin("npm", "@microsoft/sarif-multitool", ROOT / "tests" / "docs" / "test_sarif_multitool.py",
