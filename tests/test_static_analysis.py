@@ -59,9 +59,10 @@ def _pins() -> tuple[object, ...]:
 
 
 def test_the_judging_tools_are_pinned_exactly_and_installed_at_their_pin() -> None:
-    """ruff, mypy, its stubs, import-linter, pytest-xdist, pytest-timeout and the npm tools the tests fetch are
-    pinned to one version each, where ``tools/update_test_pins.py`` moves them; this venv has
-    the pinned Python tools (a stale venv would judge with other versions)."""
+    """ruff, mypy, its stubs, import-linter, pytest-xdist, pytest-timeout and the npm tools
+    the tests fetch are pinned to one version each, where ``tools/update_test_pins.py``
+    moves them; this venv has the pinned Python tools (a stale venv would judge with other
+    versions)."""
     import json
     import re
     import tomllib

@@ -24,12 +24,19 @@ __all__ = ["AnalysisRecord", "ArtifactError", "ArtifactStore", "Progress", "reso
 
 T = TypeVar("T")
 # The second process of ``_compile_campaign_alongside``: the campaign's kernels compiled
-# into numba's cache for the file (``campaign.runner.compile_kernels``).
+# into numba's cache for the file (``campaign.runner.compile_kernels``). It runs with -P and
+# imports reqtool from where this process did (``sys.argv[2]``): numba keys its cache by the
+# source file's path, so a reqtool found elsewhere (``python -c`` puts the working folder
+# first: a checkout of reqtool beside an installed one) would compile for nobody.
 _COMPILE_CAMPAIGN = ("import sys\n"
+                     "sys.path.insert(0, sys.argv[2])\n"
                      "from reqtool.physics.numba_blas_probe import skip_numba_blas_probe\n"
                      "skip_numba_blas_probe()\n"
                      "from reqtool.campaign.runner import compile_kernels\n"
                      "compile_kernels(sys.argv[1])\n")
+
+# The folder this process imported reqtool from.
+_REQTOOL_PARENT = Path(__file__).resolve().parents[2]
 
 # At most this long the campaign waits for the compile process (it takes 20-40 s).
 COMPANION_WAIT_S = 300
@@ -237,8 +244,8 @@ class ArtifactStore:
             return
         self._note("  compiling the campaign's kernels alongside, in a second process")
         self._companion = subprocess.Popen(
-            [sys.executable, "-c", _COMPILE_CAMPAIGN, str(path)], stdin=subprocess.DEVNULL,
-            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            [sys.executable, "-P", "-c", _COMPILE_CAMPAIGN, str(path), str(_REQTOOL_PARENT)],
+            stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 
     def _wait_for_companion(self) -> None:
         """Until the compile process ends (its failure is ours to meet: this process

@@ -84,8 +84,9 @@ def test_verify_compiles_the_campaign_alongside_only_when_it_is_not_cached(
         assert _Recorded.started == [] and _Recorded.waited == 0
         return
     [command] = _Recorded.started  # one second process, for the file with dispersions
-    assert command[:2] == [sys.executable, "-c"] and "compile_kernels" in command[2]
-    assert Path(command[3]) == (project / "analyses" / "vls1.yaml")
+    assert command[:3] == [sys.executable, "-P", "-c"] and "compile_kernels" in command[3]
+    assert Path(command[4]) == (project / "analyses" / "vls1.yaml")
+    assert Path(command[5]) / "reqtool" == Path(artifacts.__file__).resolve().parent.parent
     assert _Recorded.waited == 1  # and the campaign waited for it
     said = notes.index("  compiling the campaign's kernels alongside, in a second process")
     assert said < next(i for i, n in enumerate(notes) if n.startswith("campaign of"))
@@ -106,3 +107,20 @@ def test_a_compile_process_that_hangs_is_stopped_and_the_campaign_runs(
     assert _Hung.timeouts[0] == artifacts.COMPANION_WAIT_S and _Hung.killed == 1
     assert (f"  the second compile process did not finish in {artifacts.COMPANION_WAIT_S} s"
             " and was stopped; compiling here") in notes
+
+
+def test_the_compile_process_imports_the_reqtool_this_process_runs(tmp_path: Path) -> None:
+    """From a folder holding another ``reqtool`` (a checkout beside an installed one),
+    the compile process still imports this one: numba's cache is keyed by the source's
+    path, so code compiled from the other would be compiled for nobody."""
+    shadow = tmp_path / "reqtool"
+    shadow.mkdir()
+    (shadow / "__init__.py").write_text("raise SystemExit('the shadow reqtool')\n")
+    missing = tmp_path / "no-such.yaml"  # compile_kernels fails at once, naming its file
+    done = subprocess.run([sys.executable, "-P", "-c", artifacts._COMPILE_CAMPAIGN,
+                           str(missing), str(artifacts._REQTOOL_PARENT)], cwd=tmp_path,
+                          capture_output=True, text=True, timeout=300)
+    assert "shadow" not in done.stderr
+    assert done.returncode != 0 and "no-such.yaml" in done.stderr
+    ours = str(Path(artifacts.__file__).resolve().parents[1] / "campaign" / "runner.py")
+    assert ours in done.stderr  # the traceback runs through this reqtool's compile_kernels
