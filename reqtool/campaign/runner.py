@@ -201,7 +201,7 @@ def run_campaign(plan: CampaignPlan, runs: int | None = None, chunk: int = DEFAU
     return result
 
 
-def compile_kernels(path: Path | str) -> None:
+def compile_kernels(path: Path | str, *, beside_analysis: bool = False) -> None:
     """Compile the campaign's kernels for the analysis file at ``path`` into numba's cache
     (or load them from it), by flying 4 of its runs: first the stability screen (their
     closed-loop eigenvalues at the screen times, and the step check), then the flights
@@ -210,12 +210,20 @@ def compile_kernels(path: Path | str) -> None:
     compiles ahead of a campaign: ``reqtool verify`` after an install, beside its analysis
     (which compiles the flight kernel first: by the time the flights' turn comes here, numba
     loads it from the cache instead of compiling it twice), the test suite before its
-    workers start."""
+    workers start. ``beside_analysis``: in a process beside one that analyzes the file
+    (``compile_ahead``: first the kernels that analysis needs after its flight kernel, and
+    the pairs only once that one has compiled the flight kernel)."""
+    from reqtool.campaign import compile_ahead
+
     plan = campaign_plan(path)
+    if beside_analysis:
+        compile_ahead.analysis_kernels(plan.model)
     samples, _ = kernel_samples(plan, 0, 4)
     which = np.arange(samples.wind_factors.size, dtype=np.int64)
     ck.window_unstable(samples, which)
     ck.step_too_coarse(samples, which)
+    if beside_analysis:
+        compile_ahead.wait_for_flight_kernel()
     ck.superposed_pairs(samples)
     ck.fly_samples(samples, which, samples.wind_factors, samples.beta_maxes * 1e-3,
                    samples.rate_limits)

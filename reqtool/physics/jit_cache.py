@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import time
 from pathlib import Path
 from types import ModuleType
 from typing import Any, cast
@@ -60,6 +61,26 @@ def kernels_cached(module: ModuleType) -> bool:
                                      for k in kernels)
     except Exception:  # numba's internals moved: say "not cached"
         return False
+
+
+def dispatcher_cached(dispatcher: Any) -> bool:
+    """Whether numba's cache holds compiled code of ``dispatcher`` (any signature); False
+    when unsure (``kernels_cached``'s reading of numba's index)."""
+    try:
+        return bool(dispatcher._cache._cache_file._load_index())
+    except Exception:  # numba's internals moved, or the index is being written
+        return False
+
+
+def wait_until_cached(dispatcher: Any, timeout_s: float, poll_s: float = 0.25) -> bool:
+    """Until another process has put ``dispatcher`` into numba's cache, at most
+    ``timeout_s``; whether it is there."""
+    deadline = time.monotonic() + timeout_s
+    while not dispatcher_cached(dispatcher):
+        if time.monotonic() >= deadline:
+            return False
+        time.sleep(poll_s)
+    return True
 
 
 os.environ.setdefault("NUMBA_CACHE_DIR", str(cache_folder()))

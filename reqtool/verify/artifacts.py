@@ -33,7 +33,7 @@ _COMPILE_CAMPAIGN = ("import sys\n"
                      "from reqtool.physics.numba_blas_probe import skip_numba_blas_probe\n"
                      "skip_numba_blas_probe()\n"
                      "from reqtool.campaign.runner import compile_kernels\n"
-                     "compile_kernels(sys.argv[1])\n")
+                     "compile_kernels(sys.argv[1], beside_analysis=True)\n")
 
 # The folder this process imported reqtool from.
 _REQTOOL_PARENT = Path(__file__).resolve().parents[2]

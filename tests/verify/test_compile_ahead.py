@@ -124,3 +124,37 @@ def test_the_compile_process_imports_the_reqtool_this_process_runs(tmp_path: Pat
     assert done.returncode != 0 and "no-such.yaml" in done.stderr
     ours = str(Path(artifacts.__file__).resolve().parents[1] / "campaign" / "runner.py")
     assert ours in done.stderr  # the traceback runs through this reqtool's compile_kernels
+
+
+_SIGNATURES = """
+import json, sys
+from reqtool.physics import closed_loop_batch, flight_loads, superposition
+if sys.argv[1] == "analysis":
+    from reqtool.analyze import run_analysis
+    run_analysis(sys.argv[2])
+else:
+    from reqtool.campaign import compile_ahead
+    from reqtool.campaign.runner import campaign_plan
+    compile_ahead.analysis_kernels(campaign_plan(sys.argv[2]).model)
+kernels = {"ring_matrices_of": closed_loop_batch.ring_matrices_of,
+           "superpose": superposition.superpose, "pair_loads": flight_loads.pair_loads,
+           "trace_loads": flight_loads.trace_loads}
+print(json.dumps({name: sorted(map(str, k.signatures)) for name, k in kernels.items()}))
+"""
+
+
+def test_the_second_process_compiles_what_the_analysis_calls_as_it_calls_it() -> None:
+    """numba caches a kernel per signature: what ``compile_ahead.analysis_kernels`` compiles
+    for the bundled file is what a real analysis of it calls (each kernel called, with the
+    same argument types), so the analysis loads it instead of compiling it again."""
+    import json
+
+    found = {}
+    for which in ("analysis", "ahead"):
+        done = subprocess.run([sys.executable, "-c", _SIGNATURES, which,
+                               str(ROOT / "analyses" / "vls1.yaml")], capture_output=True,
+                              text=True, check=True, cwd=ROOT, timeout=600)
+        found[which] = json.loads(done.stdout.strip().splitlines()[-1])
+    for name, signatures in found["analysis"].items():
+        assert signatures, f"the analysis no longer calls {name}: update compile_ahead"
+        assert set(signatures) <= set(found["ahead"][name]), (name, found)
