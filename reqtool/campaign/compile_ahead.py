@@ -10,9 +10,9 @@ the superposition pairs, the saturated flights). Its second process
    the analysis calls them (the same argument types: numba caches per signature), on inputs
    that need no flight; by the time the analysis reaches them they are in numba's cache;
 2. the campaign's stability screen;
-3. then it waits (at most ``FLIGHT_KERNEL_WAIT_S``) until the analysis has put the flight
-   kernel into the cache, which the superposition pairs call, instead of compiling it a
-   second time beside the first process;
+3. then it waits (at most ``FLIGHT_KERNEL_WAIT_S``, and only while ``verify`` runs) until
+   the analysis has put the flight kernel, which the superposition pairs call, into the
+   cache, instead of compiling it a second time beside the first process;
 4. the pairs and the saturated flights.
 
 A test holds step 1 to the analysis: the signatures it compiles are those a real analysis
@@ -58,7 +58,8 @@ def analysis_kernels(model: FlightModel) -> None:
 
 
 def wait_for_flight_kernel() -> bool:
-    """Until the flight kernel is in numba's cache (at most ``FLIGHT_KERNEL_WAIT_S``)."""
+    """Until the flight kernel is in numba's cache (at most ``FLIGHT_KERNEL_WAIT_S``, and
+    while the parent process, which compiles it, runs)."""
     return wait_until_cached(li.fly, FLIGHT_KERNEL_WAIT_S)
 
 

@@ -73,11 +73,12 @@ def dispatcher_cached(dispatcher: Any) -> bool:
 
 
 def wait_until_cached(dispatcher: Any, timeout_s: float, poll_s: float = 0.25) -> bool:
-    """Until another process has put ``dispatcher`` into numba's cache, at most
-    ``timeout_s``; whether it is there."""
+    """Until the parent process has put ``dispatcher`` into numba's cache, at most
+    ``timeout_s`` and no longer than the parent runs; whether it is there."""
+    parent = os.getppid()
     deadline = time.monotonic() + timeout_s
     while not dispatcher_cached(dispatcher):
-        if time.monotonic() >= deadline:
+        if time.monotonic() >= deadline or os.getppid() != parent:
             return False
         time.sleep(poll_s)
     return True

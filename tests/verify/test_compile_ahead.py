@@ -158,3 +158,36 @@ def test_the_second_process_compiles_what_the_analysis_calls_as_it_calls_it() ->
     for name, signatures in found["analysis"].items():
         assert signatures, f"the analysis no longer calls {name}: update compile_ahead"
         assert set(signatures) <= set(found["ahead"][name]), (name, found)
+
+
+class _Index:
+    """A stand-in for numba's cache index of one kernel: empty until ``after`` reads."""
+
+    def __init__(self, after: int) -> None:
+        self.reads, self.after = 0, after
+
+    def _load_index(self) -> dict[str, str]:
+        self.reads += 1
+        return {"signature": "entry"} if self.reads > self.after else {}
+
+
+def _dispatcher(index: _Index) -> Any:
+    from types import SimpleNamespace
+
+    return SimpleNamespace(_cache=SimpleNamespace(_cache_file=index))
+
+
+def test_waiting_for_the_flight_kernel_ends_when_it_is_cached_or_at_the_bound() -> None:
+    import time
+
+    from reqtool.physics import loop_integrator
+    from reqtool.physics.jit_cache import wait_until_cached
+
+    assert wait_until_cached(loop_integrator.fly, 0.0)  # compiled by the suite's warm-up
+    index = _Index(after=3)
+    assert wait_until_cached(_dispatcher(index), 30.0, poll_s=0.01) and index.reads == 4
+    begin = time.monotonic()
+    assert not wait_until_cached(_dispatcher(_Index(after=10**9)), 0.3, poll_s=0.01)
+    assert 0.3 <= time.monotonic() - begin < 5.0
+    broken: Any = object()  # numba's internals moved: "not cached", no exception
+    assert not wait_until_cached(broken, 0.05, poll_s=0.01)
