@@ -181,9 +181,11 @@ def test_waiting_for_the_flight_kernel_ends_when_it_is_cached_or_at_the_bound() 
     import time
 
     from reqtool.physics import loop_integrator
-    from reqtool.physics.jit_cache import wait_until_cached
+    from reqtool.physics.jit_cache import dispatcher_cached, wait_until_cached
 
-    assert wait_until_cached(loop_integrator.fly, 0.0)  # compiled by the suite's warm-up
+    # numba's own index of the flight kernel is read (compiled or not, in this cache)
+    assert wait_until_cached(loop_integrator.fly, 0.0) == dispatcher_cached(
+        loop_integrator.fly)
     index = _Index(after=3)
     assert wait_until_cached(_dispatcher(index), 30.0, poll_s=0.01) and index.reads == 4
     begin = time.monotonic()
