@@ -74,7 +74,11 @@ KINDS: dict[str, tuple[tuple[QuantityKind, ...] | None, int | None]] = {
 
 # The physical range of each bounded input (canonical unit): (low, low included, high,
 # high included). A draw outside it is redrawn (the truncated distribution), counted and
-# stated; a notch's width must also stay below that run's notch frequency.
+# stated; a notch's width must also stay below that run's notch frequency. A table input
+# (vehicle coefficient, gain) with a relative spread is flown as the file's table times a
+# factor 1 + δ, which must stay > 0 (``FACTOR_BOUNDS``): a factor at or below zero would
+# flip or remove the coefficient (an aerodynamically stable vehicle, a gain of the other
+# sign), which no ±x % uncertainty means.
 BOUNDS: dict[str, tuple[float, bool, float, bool]] = {
     "actuator.beta_max": (0.0, False, math.inf, False),
     "actuator.bandwidth": (0.0, False, math.inf, False),
@@ -90,6 +94,7 @@ BOUNDS: dict[str, tuple[float, bool, float, bool]] = {
     "controller.filters[].notch.width": (0.0, False, math.inf, False),
     "controller.filters[].notch.depth": (0.0, False, math.inf, False),
 }
+FACTOR_BOUNDS = (0.0, False, math.inf, False)  # a relative table input's factor 1 + δ
 MAX_TRUNCATED_SHARE = 0.5  # a spread putting more draws than this outside is refused
 
 
@@ -125,6 +130,8 @@ class Parameter:
         unit = f" {self.unit}" if self.unit else ""
         if self.name.endswith(".notch.width"):
             return f"in (0, the notch's frequency){unit}"
+        if self.column is not None and self.relative:
+            return "factor 1 + δ > 0"
         if math.isinf(high):
             return f"{'≥' if low_in else '>'} {low:g}{unit}"
         return (f"in {'[' if low_in else '('}{low:g}, {high:g}{']' if high_in else ')'}"
@@ -240,16 +247,22 @@ def _parameter(spec: AnalysisSpec, loaded: LoadedYaml, name: str, item: Dispersi
         raise _fail(loaded, path, "actuator.delay is not given (zero): a relative spread of "
                     "zero is zero; give an absolute spread in s")
     bounds = BOUNDS.get(generic_name(name), (-math.inf, True, math.inf, True))
+    if column is not None and relative:
+        bounds = FACTOR_BOUNDS
     if generic_name(name) == "controller.filters[].notch.width":
         frequency = _nominal(spec, name.removesuffix("width") + "frequency")
         bounds = (0.0, False, frequency, False)  # the nominal frequency, for the share
     parameter = Parameter(name, item.distribution, relative, value, column, nominal,
                           _unit(name, kinds, relative), bounds)
-    if math.isfinite(nominal):
-        absolute = value * abs(nominal) if relative else value
+    if math.isfinite(nominal) or (column is not None and relative):
+        if column is not None:  # the factor 1 + δ about 1
+            absolute, nominal = value, 1.0
+        else:
+            absolute = value * abs(nominal) if relative else value
         share = _share_outside(item.distribution, absolute, nominal, bounds)
         if share > MAX_TRUNCATED_SHARE:
-            side = ("at or below zero" if bounds[0] == 0.0 and math.isinf(bounds[2])
+            side = ("with a factor 1 + δ at or below zero" if column is not None else
+                    "at or below zero" if bounds[0] == 0.0 and math.isinf(bounds[2])
                     else f"outside its physical range ({parameter.range_text()})")
             raise _fail(loaded, path, f"this spread puts {name} {side} in {100 * share:.3g} % "
                         f"of runs: most draws would be redrawn (at most "

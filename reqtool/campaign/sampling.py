@@ -123,6 +123,8 @@ def outside(parameters: list[Parameter], deltas: FloatArray) -> npt.NDArray[np.b
               if p.column is None}
     for j, p in enumerate(parameters):
         if p.column is not None:
+            if p.relative:  # the table times 1 + δ (FACTOR_BOUNDS)
+                found[:, j] = ~p.inside(1.0 + deltas[:, j])
             continue
         found[:, j] = ~p.inside(values[p.name])
         if p.name.endswith(".notch.width"):

@@ -79,6 +79,29 @@ def test_a_spread_reaching_below_zero_is_redrawn_and_said(cli: Any, tmp_path: Pa
                                                                       rel=0.2)
 
 
+@pytest.mark.parametrize(("name", "spread", "share"), [
+    ("mu_alpha", {"std": "60 %"}, 0.0478),  # Φ(-1/0.6)
+    ("Z_alpha", {"distribution": "uniform", "half_width": "150 %"}, 1 / 6),
+])
+def test_a_table_factor_at_or_below_zero_is_redrawn_and_said(
+        cli: Any, tmp_path: Path, name: str, spread: dict[str, str], share: float) -> None:
+    """A relative spread of a vehicle coefficient flies the table times 1 + δ; a draw with
+    1 + δ <= 0 would flip the coefficient's sign (an aerodynamically stable vehicle): it is
+    redrawn, never flown, and the text states how many (issue 17: never silent)."""
+    from reqtool.campaign.chunks import sample_inputs
+    from reqtool.campaign.runner import campaign_plan
+
+    path = campaign_file(tmp_path, _with(vehicle={name: spread}))
+    status, out, err = cli("campaign", str(path), "--runs", "40")
+    assert status == 0, err
+    assert re.search(rf"vehicle\.{name} factor 1 \+ δ > 0: \d+ redrawn", out), out
+    inputs = sample_inputs(campaign_plan(path), 0, 2000)
+    factors = inputs.shown[f"vehicle.{name} ×"]
+    assert factors.min() > 0
+    assert inputs.redraws[f"vehicle.{name}"] / 2000 == pytest.approx(share / (1 - share),
+                                                                    rel=0.25)
+
+
 def test_a_spread_mostly_outside_the_range_is_refused(cli: Any, tmp_path: Path) -> None:
     """A mode damping of 0.005 with σ 0.5: 51.9 % of draws outside (0, 1), most of the
     distribution written is not physical: refused, with the input named."""
