@@ -68,17 +68,25 @@ class _Hung(_Recorded):
         _Hung.killed += 1
 
 
-@pytest.mark.parametrize("cached", [False, True])
-def test_verify_compiles_the_campaign_alongside_only_when_it_is_not_cached(
-        project: Path, monkeypatch: pytest.MonkeyPatch, cached: bool) -> None:
+def _verify(project: Path, monkeypatch: pytest.MonkeyPatch, process: type[_Recorded],
+            cached: bool) -> tuple[Any, list[str]]:
+    """``verify`` of the project with nothing in its analysis cache, ``process`` standing
+    for the compile process, numba's cache said to hold the campaign's kernels or not."""
     shutil.rmtree(project / "out")  # the analysis and the campaign run
     monkeypatch.setattr(_Recorded, "started", [])
     monkeypatch.setattr(_Recorded, "waited", 0)
-    monkeypatch.setattr(artifacts.subprocess, "Popen", _Recorded)
+    monkeypatch.setattr(artifacts.subprocess, "Popen", process)
     monkeypatch.setattr("reqtool.physics.jit_cache.kernels_cached", lambda module: cached)
     notes: list[str] = []
     result = verify_project([project / "requirements"], plots=False,
                             progress=artifacts.Progress(notes.append))
+    return result, notes
+
+
+@pytest.mark.parametrize("cached", [False, True])
+def test_verify_compiles_the_campaign_alongside_only_when_it_is_not_cached(
+        project: Path, monkeypatch: pytest.MonkeyPatch, cached: bool) -> None:
+    result, notes = _verify(project, monkeypatch, _Recorded, cached)
     assert result.analyses_run == 1 and result.campaigns_run == 1
     if cached:
         assert _Recorded.started == [] and _Recorded.waited == 0
@@ -94,15 +102,9 @@ def test_verify_compiles_the_campaign_alongside_only_when_it_is_not_cached(
 
 def test_a_compile_process_that_hangs_is_stopped_and_the_campaign_runs(
         project: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    shutil.rmtree(project / "out")
-    monkeypatch.setattr(_Recorded, "started", [])
     monkeypatch.setattr(_Hung, "timeouts", [])
     monkeypatch.setattr(_Hung, "killed", 0)
-    monkeypatch.setattr(artifacts.subprocess, "Popen", _Hung)
-    monkeypatch.setattr("reqtool.physics.jit_cache.kernels_cached", lambda module: False)
-    notes: list[str] = []
-    result = verify_project([project / "requirements"], plots=False,
-                            progress=artifacts.Progress(notes.append))
+    result, notes = _verify(project, monkeypatch, _Hung, False)
     assert result.campaigns_run == 1 and len(_Recorded.started) == 1
     assert _Hung.timeouts[0] == artifacts.COMPANION_WAIT_S and _Hung.killed == 1
     assert (f"  the second compile process did not finish in {artifacts.COMPANION_WAIT_S} s"
