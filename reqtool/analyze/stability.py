@@ -178,6 +178,38 @@ def frozen_loops(spec: AnalysisSpec, model: FlightModel) -> list[FrozenLoop]:
             for t, row in zip(times, rows, strict=True)]
 
 
+@dataclass(frozen=True, slots=True)
+class LoopDispersion:
+    """One campaign run's own loop for step 7 (``reqtool analyze --case``): its table
+    ``columns`` scaled and offset as the kernel flies them, its modes and filters (``flex``;
+    None: the file's) and its actuator."""
+
+    columns: npt.NDArray[np.int64]
+    scale: FloatArray
+    offset: FloatArray
+    flex: FloatArray | None
+    actuator: ActuatorCase
+
+    def row(self, row: FloatArray) -> FloatArray:
+        """A coefficient row of the file with the run's columns (1/u recomputed), as the
+        campaign's margins make it (``closed_loop_batch.dispersed_row``)."""
+        from reqtool.physics.closed_loop_batch import dispersed_row
+
+        out = np.empty(pl.N_COLUMNS)
+        dispersed_row(np.ascontiguousarray(row, dtype=np.float64).reshape(1, -1), 0,
+                      self.columns, self.scale, self.offset, out)
+        return out
+
+    def loops(self, loops: list[FrozenLoop]) -> list[FrozenLoop]:
+        """The file's frozen loops with the run's rows, modes and filters."""
+        flex = loops[0].flex if self.flex is None else self.flex
+        modes = [(float(flex[pl.FLEX_HEADER + pl.MODE_FIELDS * i + pl.MODE_OMEGA]),
+                  float(flex[pl.FLEX_HEADER + pl.MODE_FIELDS * i + pl.MODE_ZETA]))
+                 for i in range(int(flex[pl.FLEX_MODES]))]
+        return [FrozenLoop(loop.time, self.row(loop.row), flex, modes,
+                           loop.drift_time_to_double_s) for loop in loops]
+
+
 def file_actuator(model: FlightModel, spec: AnalysisSpec) -> ActuatorCase:
     delay = spec.actuator.delay.value if spec.actuator.delay is not None else 0.0
     return ActuatorCase(model.actuator, model.omega, model.zeta, delay)
@@ -323,5 +355,6 @@ def unstable_point(time: float, worst: complex, margins: mg.LoopMargins | None =
                           slack=-1.0 - worst.real / (1.0 + abs(worst.real)))
 
 
-__all__ = ["DRIFT", "STABLE", "UNSTABLE", "ActuatorCase", "FrozenLoop", "ModeResult",
-           "StabilityPoint", "evaluate_point", "evaluate_points", "frozen_loops", "meets_criteria"]
+__all__ = ["DRIFT", "STABLE", "UNSTABLE", "ActuatorCase", "FrozenLoop", "LoopDispersion",
+           "ModeResult", "StabilityPoint", "evaluate_point", "evaluate_points", "frozen_loops",
+           "meets_criteria"]

@@ -23,6 +23,7 @@ from reqtool.analyze.stability import (
     TWO_PI,
     ActuatorCase,
     FrozenLoop,
+    LoopDispersion,
     StabilityPoint,
     all_points,
     file_actuator,
@@ -99,9 +100,11 @@ def _minimum(values: list[float | None]) -> float | None:
     return min(present) if present else None
 
 
-def run_stability(spec: AnalysisSpec, loaded: LoadedYaml, model: FlightModel
-                  ) -> StabilityResult:
-    """Step 7 of the analysis file (its ``stability:`` section, or the defaults)."""
+def run_stability(spec: AnalysisSpec, loaded: LoadedYaml, model: FlightModel,
+                  dispersion: LoopDispersion | None = None) -> StabilityResult:
+    """Step 7 of the analysis file (its ``stability:`` section, or the defaults);
+    ``dispersion``: of one campaign run's own loop (``analyze --case``: its tables, modes,
+    filters and actuator, at the same frozen times and over the same window)."""
     section = spec.stability or StabilitySpec()
     criteria = section.criteria
     for index, mode in enumerate(spec.bending or ()):
@@ -113,6 +116,8 @@ def run_stability(spec: AnalysisSpec, loaded: LoadedYaml, model: FlightModel
                               loaded.position(where))
     loops = frozen_loops(spec, model)
     actuator = file_actuator(model, spec)
+    if dispersion is not None:
+        loops, actuator = dispersion.loops(loops), dispersion.actuator
     points = all_points(loops, actuator, criteria)
     gains = [g for p in points for g in (p.gain_margin_low_db, p.gain_margin_high_db)]
     bending: list[float | None] = [m.gain_margin_db for p in points for m in p.bending]
@@ -153,7 +158,7 @@ def run_stability(spec: AnalysisSpec, loaded: LoadedYaml, model: FlightModel
     result.max_delay_s = delay.value
     if delay.reason is not None:
         result.reasons["max_delay_s"] = delay.reason
-    result.window = step7_window(spec, model, actuator.delay)
+    result.window = step7_window(spec, model, actuator.delay, dispersion)
     if result.window.unstable:  # between or at the frozen times: the criteria cannot hold
         result.criteria_met = False
         result.reasons["window"] = result.window.describe_unstable()

@@ -33,7 +33,7 @@ import numpy.typing as npt
 from reqtool.analyze.flex import flex_array
 from reqtool.analyze.flight import FlightModel, coefficient_rows
 from reqtool.analyze.spec import AnalysisSpec
-from reqtool.analyze.stability import drift_threshold
+from reqtool.analyze.stability import LoopDispersion, drift_threshold
 from reqtool.physics import closed_loop_batch as cb
 from reqtool.physics import open_loop as ol
 from reqtool.physics import pitch_loop as pl
@@ -284,12 +284,24 @@ def _intervals(times: list[float], kinds: list[str], kind: str) -> list[Interval
     return found
 
 
-def step7_window(spec: AnalysisSpec, model: FlightModel, delay: float) -> WindowSweep:
+def step7_window(spec: AnalysisSpec, model: FlightModel, delay: float,
+                 dispersion: LoopDispersion | None = None) -> WindowSweep:
     """Step 7's loop (tables, the file's modes and filters, its actuator and ``delay``) over
-    the window (``stability.window``)."""
-    loop = SweptLoop(model.actuator, model.omega, model.zeta, delay, flex_array(spec))
-    return sweep_window(loop, table_rows(spec, model), base_times(spec, model),
-                        drift_threshold(spec))
+    the window (``stability.window``); ``dispersion``: one campaign run's own loop."""
+    file_rows = table_rows(spec, model)
+    if dispersion is None:
+        loop = SweptLoop(model.actuator, model.omega, model.zeta, delay, flex_array(spec))
+        return sweep_window(loop, file_rows, base_times(spec, model), drift_threshold(spec))
+    own = dispersion.actuator
+    flex = flex_array(spec) if dispersion.flex is None else dispersion.flex
+    run = dispersion
+
+    def run_rows(times: FloatArray) -> tuple[FloatArray, FloatArray]:
+        times, rows = file_rows(times)
+        return times, np.ascontiguousarray(np.stack([run.row(r) for r in rows]))
+
+    loop = SweptLoop(own.model, own.omega, own.zeta, own.delay, flex)
+    return sweep_window(loop, run_rows, base_times(spec, model), drift_threshold(spec))
 
 
 def flight_window(spec: AnalysisSpec, model: FlightModel) -> WindowSweep:

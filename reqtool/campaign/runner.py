@@ -42,6 +42,8 @@ from reqtool.analyze.flex import FlexTemplate
 from reqtool.analyze.flight import FlightModel, check_step
 from reqtool.analyze.six_steps import run_six_steps
 from reqtool.analyze.spec import AnalysisSpec
+from reqtool.analyze.stability import ActuatorCase, LoopDispersion
+from reqtool.analyze.stability_search import run_stability
 from reqtool.analyze.stability_sweep import (
     SweptLoop,
     base_times,
@@ -74,10 +76,9 @@ from reqtool.load.yaml_reader import LoadedYaml
 from reqtool.physics import pitch_loop as pl
 
 __all__ = ["DEFAULT_CHUNK", "PROFILE_INPUT", "CampaignError", "CampaignPlan", "CampaignResult",
-           "ChunkResult", "Progress", "SampleInputs", "campaign_plan", "case_model", "chunks",
-           "compile_kernels",
-           "evaluate_chunk", "evaluate_samples", "input_units", "run_campaign", "run_case",
-           "sample_inputs"]
+           "ChunkResult", "Progress", "SampleInputs", "campaign_plan", "case_dispersion",
+           "case_model", "chunks", "compile_kernels", "evaluate_chunk", "evaluate_samples",
+           "input_units", "run_campaign", "run_case", "sample_inputs"]
 
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.int64]
@@ -274,6 +275,9 @@ def run_case(path: Path | str, index: int, seed: int | None = None,
         update={"wind": analysis.spec.wind.model_copy(update={"factor": wind_factor})})
     loaded: LoadedYaml = analysis.source
     six = run_six_steps(spec, loaded, model)
+    stability = None
+    if spec.stability is not None:  # step 7 on the run's own loop, as --margins judges it
+        stability = run_stability(spec, loaded, model, case_dispersion(plan, index))
     title = f"{analysis.spec.analysis} — campaign case {index} (seed {plan.seed})"
     if index >= plan.default_runs:  # runs are drawn by index: any index is a run of some size
         title += (f", beyond the file's {plan.default_runs} runs: the run a campaign of "
@@ -282,4 +286,14 @@ def run_case(path: Path | str, index: int, seed: int | None = None,
         profile = int(shown[PROFILE_INPUT])
         title += f", wind profile {profile}: {plan.profile_names[profile]}"
     return AnalysisResult(loaded.file, title, plan.fingerprint, six.steps, model,
-                          six.runs, loads=steps_loads(model, six.steps)), shown
+                          six.runs, stability, loads=steps_loads(model, six.steps)), shown
+
+
+def case_dispersion(plan: CampaignPlan, index: int) -> LoopDispersion:
+    """Run ``index``'s own loop for step 7: its table columns, modes and filters, actuator
+    (what ``campaign --margins`` judges for that run)."""
+    inputs = sample_inputs(plan, index, index + 1)
+    actuator = ActuatorCase(plan.model.actuator, float(inputs.omegas[0]),
+                            float(inputs.zetas[0]), float(inputs.delays[0]))
+    return LoopDispersion(inputs.columns, inputs.scales[0].copy(), inputs.offsets[0].copy(),
+                          None if inputs.flexes is None else inputs.flexes[0].copy(), actuator)
