@@ -1,10 +1,12 @@
 """What ``reqtool verify``'s second process compiles while the first analyzes (issue 21).
 
 After an install or an upgrade numba compiles every kernel on first use. ``verify`` analyzes
-a file (its flight kernel ``loop_integrator.fly`` first, then the stability sweep's matrices,
-the superposition and the nozzle loads) and then runs its campaign (the screen's eigenvalues,
-the superposition pairs, the saturated flights). Its second process
-(``runner.compile_kernels(path, beside_analysis=True)``) takes, in this order:
+a file (the window's closed-loop matrices, its flight kernel ``loop_integrator.fly``, then the
+superposition and the nozzle loads) and then runs its campaign (the screen's eigenvalues, the
+superposition pairs, the saturated flights). Its second process
+(``runner.compile_kernels(path, beside_analysis=True)``) plans the campaign, which compiles
+the window's closed-loop matrices as the analysis does, side by side with it; then it takes,
+in this order:
 
 1. ``analysis_kernels``: the kernels the analysis needs after its flight kernel, called as
    the analysis calls them (the same argument types: numba caches per signature), on inputs
@@ -24,7 +26,6 @@ from __future__ import annotations
 import numpy as np
 
 from reqtool.analyze.flight import FlightModel
-from reqtool.analyze.stability_sweep import SweptLoop, eigenvalues_at
 from reqtool.physics import flight_loads as fl
 from reqtool.physics import loop_integrator as li
 from reqtool.physics import pitch_loop as pl
@@ -38,13 +39,9 @@ FLIGHT_KERNEL_WAIT_S = 180.0
 
 def analysis_kernels(model: FlightModel) -> None:
     """Compile (or load) the kernels an analysis of ``model`` calls after its flight kernel,
-    by calling them as it does: the stability sweep's closed-loop matrices (with and
-    without a Padé delay state, ``stability_sweep.eigenvalues_at``), the superposition of
-    the pair (``six_steps.superposed``) and the nozzle loads (``analyze.flight_loads``), the
-    last two on a zero trace of two steps (nothing is flown)."""
-    loop = SweptLoop(model.actuator, model.omega, model.zeta, model.delay, model.flex)
-    rows = model.grid[:1]
-    eigenvalues_at(loop, rows, 1 if model.delay > 0 else 0)
+    by calling them as it does: the superposition of the pair (``six_steps.superposed``) and
+    the nozzle loads (``analyze.flight_loads``), on a zero trace of two steps (nothing is
+    flown)."""
     trace = np.zeros((2, 2, li.N_TRACE))
     sp.superpose(trace, 1, model.dt, model.beta_max, 1.0, np.empty(sp.N_SUPERPOSED))
     if model.load.size == 0:

@@ -146,9 +146,11 @@ print(json.dumps({name: sorted(map(str, k.signatures)) for name, k in kernels.it
 
 
 def test_the_second_process_compiles_what_the_analysis_calls_as_it_calls_it() -> None:
-    """numba caches a kernel per signature: what ``compile_ahead.analysis_kernels`` compiles
-    for the bundled file is what a real analysis of it calls (each kernel called, with the
-    same argument types), so the analysis loads it instead of compiling it again."""
+    """numba caches a kernel per signature: what the second process compiles for the
+    bundled file (its campaign plan, which sweeps the window's closed-loop matrices, and
+    ``compile_ahead.analysis_kernels``) is what a real analysis of it calls (each kernel
+    called, with the same argument types), so the analysis loads it instead of compiling it
+    again."""
     import json
 
     found = {}
