@@ -203,11 +203,15 @@ class LoopDispersion:
     def loops(self, loops: list[FrozenLoop]) -> list[FrozenLoop]:
         """The file's frozen loops with the run's rows, modes and filters."""
         flex = loops[0].flex if self.flex is None else self.flex
-        modes = [(float(flex[pl.FLEX_HEADER + pl.MODE_FIELDS * i + pl.MODE_OMEGA]),
-                  float(flex[pl.FLEX_HEADER + pl.MODE_FIELDS * i + pl.MODE_ZETA]))
-                 for i in range(int(flex[pl.FLEX_MODES]))]
-        return [FrozenLoop(loop.time, self.row(loop.row), flex, modes,
+        return [FrozenLoop(loop.time, self.row(loop.row), flex, flex_modes(flex),
                            loop.drift_time_to_double_s) for loop in loops]
+
+
+def flex_modes(flex: FloatArray) -> list[tuple[float, float]]:
+    """The bending modes (ω rad/s, ζ) a ``flex`` array holds."""
+    return [(float(flex[pl.FLEX_HEADER + pl.MODE_FIELDS * i + pl.MODE_OMEGA]),
+             float(flex[pl.FLEX_HEADER + pl.MODE_FIELDS * i + pl.MODE_ZETA]))
+            for i in range(int(flex[pl.FLEX_MODES]))]
 
 
 def file_actuator(model: FlightModel, spec: AnalysisSpec) -> ActuatorCase:
@@ -356,5 +360,5 @@ def unstable_point(time: float, worst: complex, margins: mg.LoopMargins | None =
 
 
 __all__ = ["DRIFT", "STABLE", "UNSTABLE", "ActuatorCase", "FrozenLoop", "LoopDispersion",
-           "ModeResult", "StabilityPoint", "evaluate_point", "evaluate_points", "frozen_loops",
-           "meets_criteria"]
+           "ModeResult", "StabilityPoint", "evaluate_point", "evaluate_points", "flex_modes",
+           "frozen_loops", "meets_criteria"]

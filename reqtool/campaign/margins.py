@@ -29,6 +29,7 @@ from reqtool.analyze.stability import (
     StabilityPoint,
     evaluate_point,
     evaluate_points,
+    flex_modes,
     frozen_loops,
 )
 from reqtool.analyze.stability_spec import StabilityCriteria, StabilitySpec
@@ -70,13 +71,6 @@ def margin_plan(spec: AnalysisSpec, model: FlightModel) -> MarginPlan:
                       loops[0].flex, loops[0].drift_time_to_double_s, section.criteria)
 
 
-def _modes(flex: FloatArray) -> list[tuple[float, float]]:
-    count = int(flex[pl.FLEX_MODES])
-    return [(float(flex[pl.FLEX_HEADER + pl.MODE_FIELDS * i + pl.MODE_OMEGA]),
-             float(flex[pl.FLEX_HEADER + pl.MODE_FIELDS * i + pl.MODE_ZETA]))
-            for i in range(count)]
-
-
 def run_loops(mp: MarginPlan, columns: npt.NDArray[np.int64], scale: FloatArray,
               offset: FloatArray, flex: FloatArray | None) -> list[FrozenLoop]:
     """One run's frozen loops: its table columns scaled and offset, its flex (None: the
@@ -86,7 +80,7 @@ def run_loops(mp: MarginPlan, columns: npt.NDArray[np.int64], scale: FloatArray,
     for k, time in enumerate(mp.times):
         row = np.empty(pl.N_COLUMNS)
         cb.dispersed_row(mp.rows, k, columns, scale, offset, row)
-        loops.append(FrozenLoop(float(time), row, own, _modes(own), mp.drift_time_to_double_s))
+        loops.append(FrozenLoop(float(time), row, own, flex_modes(own), mp.drift_time_to_double_s))
     return loops
 
 

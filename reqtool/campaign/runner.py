@@ -208,12 +208,11 @@ def compile_kernels(path: Path | str, *, beside_analysis: bool = False) -> None:
     closed-loop eigenvalues at the screen times, and the step check), then the flights
     (their superposition pairs, and the same runs with a nozzle that saturates at once, a
     thousandth of β_max, as the campaign flies saturated runs in full). For a process that
-    compiles ahead of a campaign: ``reqtool verify`` after an install, beside its analysis
-    (which compiles the flight kernel first: by the time the flights' turn comes here, numba
-    loads it from the cache instead of compiling it twice), the test suite before its
-    workers start. ``beside_analysis``: in a process beside one that analyzes the file
-    (``compile_ahead``: first the kernels that analysis needs after its flight kernel, and
-    the pairs only once that one has compiled the flight kernel)."""
+    compiles ahead of a campaign: ``reqtool verify`` after an install, beside its analysis,
+    and the test suite before its workers start. ``beside_analysis``: in a process beside
+    one that analyzes the file (``compile_ahead``: first the kernels that analysis needs
+    after its flight kernel, and the pairs only once it has cached the flight kernel, which
+    is then loaded here instead of compiled a second time)."""
     from reqtool.campaign import compile_ahead
 
     plan = campaign_plan(path)

@@ -22,7 +22,7 @@ import os
 import time
 from pathlib import Path
 from types import ModuleType
-from typing import Any, cast
+from typing import Any
 
 _PACKAGE = Path(__file__).resolve().parent.parent
 # The subpackages whose modules are compiled by numba (or inlined into compiled code).
@@ -57,8 +57,7 @@ def kernels_cached(module: ModuleType) -> bool:
 
         kernels = [v for v in vars(module).values() if isinstance(v, Dispatcher)
                    and v.targetoptions.get("inline") != "always"]
-        return bool(kernels) and all(bool(cast(Any, k)._cache._cache_file._load_index())
-                                     for k in kernels)
+        return bool(kernels) and all(dispatcher_cached(k) for k in kernels)
     except Exception:  # numba's internals moved: say "not cached"
         return False
 
