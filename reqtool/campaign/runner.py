@@ -88,7 +88,7 @@ def campaign_plan(path: Path | str, seed: int | None = None, display: str | None
                   margins: bool | None = None) -> CampaignPlan:
     """Validate an analysis file with a ``dispersions:`` section and plan its campaign;
     ``margins``: step 7's margins per run (``--margins``; off by default: they cost about
-    1.7 ms a run, 3.6× a VLS-1 campaign, see benchmarks/bench_campaign.py)."""
+    1.7-2.0 ms a run, 3.6-4.8× a VLS-1 campaign, see benchmarks/bench_campaign.py)."""
     analysis = load_analysis(path, display)
     spec, loaded, model = analysis.spec, analysis.source, analysis.model
     parameters, factor = dispersion_plan(spec, loaded)

@@ -38,7 +38,7 @@ def register(subparsers: Any) -> None:
     parser.add_argument("--margins", action=argparse.BooleanOptionalAction, default=False,
                         help="step 7's stability margins per run (the file's stability "
                              "criteria), with their percentiles and P(criteria met) "
-                             "(default: off; about 1.7 ms a run)")
+                             "(default: off; about 2 ms a run)")
     parser.set_defaults(run=run)
 
 
