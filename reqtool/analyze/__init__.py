@@ -115,9 +115,9 @@ def load_analysis(path: Path | str, display: str | None = None, *,
 
     path = Path(path)
     spec, loaded = read if read is not None else load_spec(path, display=display)
-    if spec.dispersions is not None:
-        check_dispersions(spec, loaded)
     model = build_flight(spec, loaded, path.parent)
+    if spec.dispersions is not None:  # after the model: its grid bounds table offsets
+        check_dispersions(spec, loaded, model.grid)
     digest = hashlib.sha256()
     try:
         digest.update(path.read_bytes())

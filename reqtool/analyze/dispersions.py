@@ -17,7 +17,7 @@ import numpy as np
 import numpy.typing as npt
 
 from reqtool.analyze.dispersion_spec import Dispersion, name_path
-from reqtool.analyze.spec import AnalysisSpec, dotted
+from reqtool.analyze.spec import AnalysisSpec, GainRow, VehicleRow, dotted
 from reqtool.analyze.wind_spec import WindProfileSpec
 from reqtool.load.diagnostics import SourceError
 from reqtool.load.quantities import (
@@ -37,6 +37,7 @@ from reqtool.load.quantities import (
     QuantityKind,
     parse_quantity,
 )
+from reqtool.load.quantity_field import QuantityField
 from reqtool.load.yaml_reader import LoadedYaml
 from reqtool.physics import pitch_loop as pl
 
@@ -78,7 +79,10 @@ KINDS: dict[str, tuple[tuple[QuantityKind, ...] | None, int | None]] = {
 # (vehicle coefficient, gain) with a relative spread is flown as the file's table times a
 # factor 1 + δ, which must stay > 0 (``FACTOR_BOUNDS``): a factor at or below zero would
 # flip or remove the coefficient (an aerodynamically stable vehicle, a gain of the other
-# sign), which no ±x % uncertainty means.
+# sign), which no ±x % uncertainty means. With an absolute spread the table is flown plus
+# δ: every flown row must stay in the range the file's own schema gives that column
+# (``table_domain``: u and μ_β > 0; Z_α, μ_q and the gains ≥ 0; Z_β and μ_α signed), a
+# bound on δ from the column's least flown value (``table_offset_bounds``).
 BOUNDS: dict[str, tuple[float, bool, float, bool]] = {
     "actuator.beta_max": (0.0, False, math.inf, False),
     "actuator.bandwidth": (0.0, False, math.inf, False),
@@ -96,6 +100,30 @@ BOUNDS: dict[str, tuple[float, bool, float, bool]] = {
 }
 FACTOR_BOUNDS = (0.0, False, math.inf, False)  # a relative table input's factor 1 + δ
 MAX_TRUNCATED_SHARE = 0.5  # a spread putting more draws than this outside is refused
+
+
+def table_domain(name: str) -> tuple[float, bool] | None:
+    """The lower end of a table input's physical range (``vehicle.*``, ``controller.K_*``)
+    as the analysis file's schema states it for every row (``spec.VehicleRow``,
+    ``spec.GainRow``: a ``QuantityField`` that is positive or nonnegative): (0, whether 0
+    is included), or None for a signed column (Z_β, μ_α)."""
+    section, field = name.split(".", 1)
+    row = VehicleRow if section == "vehicle" else GainRow
+    for item in row.model_fields[field].metadata:
+        if isinstance(item, QuantityField) and item.minimum in ("positive", "nonnegative"):
+            return 0.0, item.minimum == "nonnegative"
+    return None
+
+
+def table_offset_bounds(name: str, flown: FloatArray) -> tuple[float, bool, float, bool]:
+    """The range of an absolute offset δ of a table input whose flown values (its grid
+    column, canonical unit) are ``flown``: every row plus δ stays in ``table_domain``
+    (δ > -min, or ≥ for a nonnegative column); unbounded for a signed column."""
+    domain = table_domain(name)
+    if domain is None or flown.size == 0:
+        return -math.inf, True, math.inf, True
+    low, included = domain
+    return low - float(np.min(flown)), included, math.inf, False
 
 
 def generic_name(name: str) -> str:
@@ -132,6 +160,9 @@ class Parameter:
             return f"in (0, the notch's frequency){unit}"
         if self.column is not None and self.relative:
             return "factor 1 + δ > 0"
+        if self.column is not None:  # an absolute offset of the table (table_offset_bounds)
+            sign = "≥" if low_in else ">"
+            return f"+ δ {sign} 0{unit} at every flown row (δ {sign} {low:.6g}{unit})"
         if math.isinf(high):
             return f"{'≥' if low_in else '>'} {low:g}{unit}"
         return (f"in {'[' if low_in else '('}{low:g}, {high:g}{']' if high_in else ')'}"
@@ -200,7 +231,7 @@ def _check_target(spec: AnalysisSpec, loaded: LoadedYaml, name: str) -> None:
 
 
 def _parameter(spec: AnalysisSpec, loaded: LoadedYaml, name: str, item: Dispersion,
-               ) -> Parameter:
+               grid: FloatArray) -> Parameter:
     _check_target(spec, loaded, name)
     key = "std" if item.distribution == "normal" else "half_width"
     path = (*name_path(name), key)
@@ -247,21 +278,23 @@ def _parameter(spec: AnalysisSpec, loaded: LoadedYaml, name: str, item: Dispersi
         raise _fail(loaded, path, "actuator.delay is not given (zero): a relative spread of "
                     "zero is zero; give an absolute spread in s")
     bounds = BOUNDS.get(generic_name(name), (-math.inf, True, math.inf, True))
-    if column is not None and relative:
-        bounds = FACTOR_BOUNDS
+    if column is not None:
+        bounds = FACTOR_BOUNDS if relative else table_offset_bounds(name, grid[:, column])
     if generic_name(name) == "controller.filters[].notch.width":
         frequency = _nominal(spec, name.removesuffix("width") + "frequency")
         bounds = (0.0, False, frequency, False)  # the nominal frequency, for the share
     parameter = Parameter(name, item.distribution, relative, value, column, nominal,
                           _unit(name, kinds, relative), bounds)
-    if math.isfinite(nominal) or (column is not None and relative):
-        if column is not None:  # the factor 1 + δ about 1
-            absolute, nominal = value, 1.0
+    if math.isfinite(nominal) or column is not None:
+        if column is not None:  # the factor 1 + δ about 1, or the offset δ about 0
+            absolute, nominal = value, 1.0 if relative else 0.0
         else:
             absolute = value * abs(nominal) if relative else value
         share = _share_outside(item.distribution, absolute, nominal, bounds)
         if share > MAX_TRUNCATED_SHARE:
-            side = ("with a factor 1 + δ at or below zero" if column is not None else
+            side = ("with a factor 1 + δ at or below zero" if column is not None and relative
+                    else f"outside its physical range at a flown row ({name} "
+                         f"{parameter.range_text()})" if column is not None else
                     "at or below zero" if bounds[0] == 0.0 and math.isinf(bounds[2])
                     else f"outside its physical range ({parameter.range_text()})")
             raise _fail(loaded, path, f"this spread puts {name} {side} in {100 * share:.3g} % "
@@ -304,15 +337,18 @@ def _share_outside(distribution: str, spread: float, nominal: float,
     return below(low) + 1.0 - below(high)
 
 
-def dispersion_plan(spec: AnalysisSpec, loaded: LoadedYaml,
+def dispersion_plan(spec: AnalysisSpec, loaded: LoadedYaml, grid: FloatArray,
                     ) -> tuple[list[Parameter], FloatArray]:
-    """The dispersed inputs and the correlation factor L (identity without a matrix)."""
+    """The dispersed inputs and the correlation factor L (identity without a matrix);
+    ``grid`` is the flight model's coefficient grid (``FlightModel.grid``: the rows flown),
+    which bounds an absolute offset of a table input (``table_offset_bounds``)."""
     dispersions = spec.dispersions
     if dispersions is None:
         raise SourceError(loaded.file, "no 'dispersions:' section: a campaign needs one, "
                           "e.g. 'dispersions: {vehicle: {mu_alpha: {std: 10 %}}}'",
                           loaded.position(()))
-    parameters = [_parameter(spec, loaded, name, item) for name, item in dispersions.items()]
+    parameters = [_parameter(spec, loaded, name, item, grid)
+                  for name, item in dispersions.items()]
     if not parameters and not profile_candidates(spec, loaded):
         raise _fail(loaded, (), "nothing is dispersed; give at least one input, e.g. "
                     "'vehicle: {mu_alpha: {std: 10 %}}'")
@@ -363,11 +399,12 @@ def _correlation_factor(parameters: list[Parameter], names: list[str],
     return np.asarray(full, dtype=np.float64)
 
 
-def check_dispersions(spec: AnalysisSpec, loaded: LoadedYaml) -> None:
-    """Validate the ``dispersions:`` section (called by ``load_analysis``). A CSV profile's file
-    is read, and checked, when a campaign is planned (``reqtool.campaign.runner.campaign_plan``)."""
+def check_dispersions(spec: AnalysisSpec, loaded: LoadedYaml, grid: FloatArray) -> None:
+    """Validate the ``dispersions:`` section (called by ``load_analysis`` with the flight
+    model's ``grid``). A CSV profile's file is read, and checked, when a campaign is planned
+    (``reqtool.campaign.runner.campaign_plan``)."""
     profile_candidates(spec, loaded)
-    dispersion_plan(spec, loaded)
+    dispersion_plan(spec, loaded, grid)
 
 
 @dataclass(frozen=True, slots=True)

@@ -91,7 +91,7 @@ def campaign_plan(path: Path | str, seed: int | None = None, display: str | None
     1.7-2.0 ms a run, 3.6-4.8× a VLS-1 campaign, see benchmarks/bench_campaign.py)."""
     analysis = load_analysis(path, display)
     spec, loaded, model = analysis.spec, analysis.source, analysis.model
-    parameters, factor = dispersion_plan(spec, loaded)
+    parameters, factor = dispersion_plan(spec, loaded, model.grid)
     dispersions = spec.dispersions
     assert dispersions is not None
     winds = np.ascontiguousarray(model.grid[:, pl.WIND]).reshape(1, -1)
@@ -251,7 +251,7 @@ def case_model(plan: CampaignPlan, index: int) -> tuple[FlightModel, float, dict
 def input_units(path: Path | str) -> dict[str, str]:
     """The unit of each sampled input as ``sample_inputs`` shows it ("" dimensionless)."""
     analysis = load_analysis(path)
-    parameters, _ = dispersion_plan(analysis.spec, analysis.source)
+    parameters, _ = dispersion_plan(analysis.spec, analysis.source, analysis.model.grid)
     units = {}
     for p in parameters:
         key = p.name if p.column is None else p.name + (" ×" if p.relative else " +")

@@ -16,11 +16,13 @@ they were. The inputs' spreads and correlation factor come from
 
 A draw that puts a bounded input outside its physical range (``Parameter.bounds``: a
 negative delay or frequency, a mode damping of 1 or more, a notch wider than its frequency;
-``dispersions.BOUNDS``) is redrawn: the run's whole vector of inputs is drawn again from
-the stream (``REDRAW_STREAM``, k) for the k-th attempt, counter-based as above, until every
-input is inside (rejection sampling: the joint distribution truncated to the physical
-ranges, correlations kept inside them). ``sample_truncated`` returns how many draws each
-input caused to be redrawn, which the campaign states; nothing is clipped.
+``dispersions.BOUNDS``; a vehicle coefficient or gain taken across its schema's range at a
+flown row, ``dispersions.table_offset_bounds``) is redrawn: the run's whole vector of
+inputs is drawn again from the stream (``REDRAW_STREAM``, k) for the k-th attempt,
+counter-based as above, until every input is inside (rejection sampling: the joint
+distribution truncated to the physical ranges, correlations kept inside them).
+``sample_truncated`` returns how many draws each input caused to be redrawn, which the
+campaign states; nothing is clipped.
 """
 
 from __future__ import annotations
@@ -123,8 +125,8 @@ def outside(parameters: list[Parameter], deltas: FloatArray) -> npt.NDArray[np.b
               if p.column is None}
     for j, p in enumerate(parameters):
         if p.column is not None:
-            if p.relative:  # the table times 1 + δ (FACTOR_BOUNDS)
-                found[:, j] = ~p.inside(1.0 + deltas[:, j])
+            # the table times 1 + δ (FACTOR_BOUNDS), or plus δ (table_offset_bounds)
+            found[:, j] = ~p.inside(1.0 + deltas[:, j] if p.relative else deltas[:, j])
             continue
         found[:, j] = ~p.inside(values[p.name])
         if p.name.endswith(".notch.width"):

@@ -102,6 +102,57 @@ def test_a_table_factor_at_or_below_zero_is_redrawn_and_said(
                                                                     rel=0.25)
 
 
+@pytest.mark.parametrize(("name", "spread", "least", "share"), [
+    # VLS-1's least flown μ_β is 7.1 1/s² (t = 10 s, the window's start): Φ(-7.1/5)
+    ("mu_beta", {"std": "5 1/s^2"}, 7.1, 0.0778),
+    # its least flown Z_α is 1.7 m/s²/rad; uniform ±3: (3 - 1.7)/6
+    ("Z_alpha", {"distribution": "uniform", "half_width": "3 m/s^2/rad"}, 1.7, 1.3 / 6),
+])
+def test_an_absolute_table_offset_across_the_schema_range_is_redrawn_and_said(
+        cli: Any, tmp_path: Path, name: str, spread: dict[str, str], least: float,
+        share: float) -> None:
+    """An absolute spread of a vehicle coefficient flies the table plus δ; the file's own
+    schema has μ_β > 0 and Z_α ≥ 0 at every row, so a draw that takes the least flown row
+    across zero (δ below -least) is redrawn, never flown, and the text states the bound on
+    δ and how many (issue 17: never silent). Before, μ_β + δ < 0 (reversed control) flew."""
+    from reqtool.campaign.chunks import sample_inputs
+    from reqtool.campaign.runner import campaign_plan
+    from reqtool.physics import pitch_loop as pl
+
+    path = campaign_file(tmp_path, _with(vehicle={name: spread}))
+    status, out, err = cli("campaign", str(path), "--runs", "40")
+    assert status == 0, err
+    sign = "≥" if name == "Z_alpha" else ">"
+    assert re.search(rf"vehicle\.{name} \+ δ {sign} 0 \S+ at every flown row "
+                     rf"\(δ {sign} -{least:g} \S+\): \d+ redrawn", out), out
+    plan = campaign_plan(path)
+    column = pl.Z_ALPHA if name == "Z_alpha" else pl.MU_BETA
+    assert plan.model.grid[:, column].min() == pytest.approx(least, rel=1e-12)
+    inputs = sample_inputs(plan, 0, 2000)
+    offsets = inputs.shown[f"vehicle.{name} +"]
+    assert offsets.min() > -least if name == "mu_beta" else offsets.min() >= -least
+    assert (plan.model.grid[:, column][None, :] + offsets[:, None]).min() >= 0.0
+    assert inputs.redraws[f"vehicle.{name}"] / 2000 == pytest.approx(share / (1 - share),
+                                                                    rel=0.25)
+
+
+def test_an_absolute_offset_of_a_signed_coefficient_is_not_bounded(cli: Any,
+                                                                   tmp_path: Path) -> None:
+    """μ_α is signed in the schema (> 0 an unstable vehicle, < 0 a stable one): an absolute
+    offset may take it across zero, as an aerodynamic uncertainty does; nothing is redrawn
+    and no range is stated for it."""
+    from reqtool.campaign.chunks import sample_inputs
+    from reqtool.campaign.runner import campaign_plan
+
+    path = campaign_file(tmp_path, _with(vehicle={"mu_alpha": {"std": "2 1/s^2"}}))
+    status, out, err = cli("campaign", str(path), "--runs", "10")
+    assert status == 0, err
+    assert "vehicle.mu_alpha +" not in out and "vehicle.mu_alpha factor" not in out
+    inputs = sample_inputs(campaign_plan(path), 0, 500)
+    assert inputs.shown["vehicle.mu_alpha +"].min() < -0.51  # VLS-1's least flown μ_α
+    assert "vehicle.mu_alpha" not in inputs.redraws
+
+
 def test_a_spread_mostly_outside_the_range_is_refused(cli: Any, tmp_path: Path) -> None:
     """A mode damping of 0.005 with σ 0.5: 51.9 % of draws outside (0, 1), most of the
     distribution written is not physical: refused, with the input named."""
