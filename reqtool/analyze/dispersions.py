@@ -222,12 +222,22 @@ def _check_target(spec: AnalysisSpec, loaded: LoadedYaml, name: str) -> None:
         if getattr(filters[where[2]], str(where[3])) is None:
             raise _fail(loaded, where[:4], f"controller.filters[{where[2]}] is no "
                         f"{where[3]}; disperse the parameters of its own kind")
-    else:
+
+
+def check_flex_dispersions(spec: AnalysisSpec, loaded: LoadedYaml, margins: bool) -> None:
+    """A dispersed mode or filter must reach something: the flights fly them
+    (``simulation.flexible_body: true``) or step 7's margins per run are computed
+    (``margins``; step 7 always has the modes and filters). Called when a campaign is
+    planned, which knows whether it computes margins."""
+    if spec.simulation.flexible_body or margins or spec.dispersions is None:
         return
-    if not spec.simulation.flexible_body:
-        raise _fail(loaded, where, "the campaign flies the rigid loop "
-                    "(simulation.flexible_body: false): a dispersed mode or filter would "
-                    "change nothing; set simulation.flexible_body: true or drop it")
+    for name, _ in spec.dispersions.items():
+        if name.startswith(("bending[", "controller.filters[")):
+            raise _fail(loaded, name_path(name), "the campaign flies the rigid loop "
+                        "(simulation.flexible_body: false) and computes no step-7 margins: "
+                        "a dispersed mode or filter would change nothing; pass --margins "
+                        "(step 7 always has the modes and filters), set "
+                        "simulation.flexible_body: true, or drop it")
 
 
 def _parameter(spec: AnalysisSpec, loaded: LoadedYaml, name: str, item: Dispersion,

@@ -74,6 +74,9 @@ class CampaignPlan:
     # the file's modes and filters, when some of their parameters are dispersed
     flex_template: FlexTemplate | None = None
     margins: MarginPlan | None = None  # step 7's margins per run (``--margins``)
+    # whether the flights fly the modes and filters (``simulation.flexible_body``): else a
+    # run's dispersed modes and filters reach only step 7's margins
+    flies_flex: bool = True
 
     @property
     def has_profiles(self) -> bool:
@@ -101,7 +104,9 @@ class SampleInputs:
     rate_limits: FloatArray  # rad/s, inf for none
     profiles: IntArray  # the wind profile (row of plan.winds) each run flies
     shown: dict[str, FloatArray]
-    flexes: FloatArray | None = None  # each run's flex, when modes or filters are dispersed
+    # each run's flex (its modes and filters: step 7's, and the flights' when they fly
+    # them, ``CampaignPlan.flies_flex``), when modes or filters are dispersed
+    flexes: FloatArray | None = None
     redraws: dict[str, int] = dataclasses.field(default_factory=dict)  # outside their range
 
 
@@ -164,7 +169,8 @@ def kernel_samples(plan: CampaignPlan, start: int, stop: int,
         x0=model.x0, wind_factors=inputs.wind_factors, beta_maxes=inputs.beta_maxes,
         rate_limits=inputs.rate_limits, actuator=model.actuator, omegas=inputs.omegas,
         zetas=inputs.zetas, delays=inputs.delays, error_limit=model.error_limit,
-        search=model.search, flex=model.flex, flexes=inputs.flexes, load=model.load,
+        search=model.search, flex=model.flex,
+        flexes=inputs.flexes if plan.flies_flex else None, load=model.load,
         loads=np.full((stop - start if model.load.size else 0, fl.N_LOADS), math.nan),
         screen_rows=plan.screen_rows, drift_threshold_s=plan.drift_threshold_s,
         fastest=plan.fastest, grid_start=float(model.times[0]))

@@ -35,6 +35,7 @@ import numpy.typing as npt
 from reqtool.analyze import AnalysisResult, load_analysis, steps_loads
 from reqtool.analyze.dispersions import (
     ProfileCandidate,
+    check_flex_dispersions,
     dispersion_plan,
     profile_candidates,
 )
@@ -85,13 +86,17 @@ IntArray = npt.NDArray[np.int64]
 
 
 def campaign_plan(path: Path | str, seed: int | None = None, display: str | None = None,
-                  margins: bool | None = None) -> CampaignPlan:
+                  margins: bool | None = None, *, require_use: bool = True) -> CampaignPlan:
     """Validate an analysis file with a ``dispersions:`` section and plan its campaign;
     ``margins``: step 7's margins per run (``--margins``; off by default: they cost about
-    1.7-2.0 ms a run, 3.6-4.8× a VLS-1 campaign, see benchmarks/bench_campaign.py)."""
+    1.7-2.0 ms a run, 3.6-4.8× a VLS-1 campaign, see benchmarks/bench_campaign.py).
+    ``require_use`` False skips the check that every dispersed mode or filter reaches the flights
+    or the margins (``check_flex_dispersions``): for a plan that only compiles kernels."""
     analysis = load_analysis(path, display)
     spec, loaded, model = analysis.spec, analysis.source, analysis.model
     parameters, factor = dispersion_plan(spec, loaded, model.grid)
+    if require_use:
+        check_flex_dispersions(spec, loaded, bool(margins))
     dispersions = spec.dispersions
     assert dispersions is not None
     winds = np.ascontiguousarray(model.grid[:, pl.WIND]).reshape(1, -1)
@@ -118,7 +123,8 @@ def campaign_plan(path: Path | str, seed: int | None = None, display: str | None
                         FlexTemplate.of(spec) if any(
                             p.name.startswith(("bending[", "controller.filters["))
                             for p in parameters) else None,
-                        margin_plan(spec, model) if margins else None)
+                        margin_plan(spec, model) if margins else None,
+                        spec.simulation.flexible_body)
 
 
 def screen_rows(spec: AnalysisSpec, model: FlightModel) -> tuple[IntArray, float]:
@@ -215,7 +221,7 @@ def compile_kernels(path: Path | str, *, beside_analysis: bool = False) -> None:
     is then loaded here instead of compiled a second time)."""
     from reqtool.campaign import compile_ahead
 
-    plan = campaign_plan(path)
+    plan = campaign_plan(path, require_use=False)
     if beside_analysis:
         compile_ahead.analysis_kernels(plan.model)
     samples, _ = kernel_samples(plan, 0, 4)
@@ -243,7 +249,8 @@ def case_model(plan: CampaignPlan, index: int) -> tuple[FlightModel, float, dict
         omega=float(inputs.omegas[0]), zeta=float(inputs.zetas[0]),
         delay=float(inputs.delays[0]), rate_limit=float(inputs.rate_limits[0]),
         wind=plan.profiles[profile] if plan.has_profiles else plan.model.wind,
-        flex=plan.model.flex if inputs.flexes is None else inputs.flexes[0].copy())
+        flex=plan.model.flex if inputs.flexes is None or not plan.flies_flex
+        else inputs.flexes[0].copy())
     shown = {name: float(values[0]) for name, values in inputs.shown.items()}
     return model, float(inputs.wind_factors[0]), shown
 
@@ -263,7 +270,10 @@ def run_case(path: Path | str, index: int, seed: int | None = None,
              ) -> tuple[AnalysisResult, dict[str, float]]:
     """The six steps on campaign run ``index`` alone (``reqtool analyze --case``)."""
     analysis = load_analysis(path)
-    plan = campaign_plan(path, seed)
+    # step 7 on the run's own loop when the file has a stability section: its dispersed
+    # modes and filters reach the margins even where the flights are rigid
+    plan = campaign_plan(path, seed, require_use=False)
+    check_flex_dispersions(analysis.spec, analysis.source, analysis.spec.stability is not None)
     model, wind_factor, shown = case_model(plan, index)
     # a step outside RK4's region on this run's own loop: a blow-up in the campaign, and the
     # same located error here (at the frozen times the campaign checks it at)

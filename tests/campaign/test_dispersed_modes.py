@@ -146,8 +146,54 @@ def test_a_bad_mode_or_filter_dispersion_is_a_located_error(
     assert f"dispersions.{expected}" in match["message"], match["message"]
 
 
-def test_a_mode_dispersion_of_the_rigid_flight_is_refused(tmp_path: Path, cli: Any) -> None:
+def test_a_mode_dispersion_of_the_rigid_flight_is_refused_without_margins(
+        tmp_path: Path, cli: Any) -> None:
+    """Rigid flights (flexible_body: false) and no step-7 margins: a dispersed mode would
+    change nothing; refused, located, with what would use it."""
     path = _file(tmp_path, {"bending": [{"frequency": {"std": "2 %"}}]}, flexible=False)
     status, _, err = cli("campaign", str(path), "--runs", "5")
-    assert status == 2
-    assert "flexible_body: false" in err and "dispersions.bending[0].frequency" in err
+    assert status == 2 and "Traceback" not in err, err
+    match = LOCATION.match(err.strip())
+    assert match is not None, err
+    message = match["message"]
+    assert message.startswith("dispersions.bending[0].frequency: "), message
+    assert "flexible_body: false" in message and "--margins" in message, message
+
+
+def test_with_margins_a_rigid_flight_s_dispersed_modes_reach_step_7_only(
+        tmp_path: Path, cli: Any) -> None:
+    """With --margins, a mode dispersed on rigid flights is step 7's (which always has the
+    modes and filters): each run's margins are those of its own loop with its own mode
+    (``analyze --case``), while its flights stay the file's rigid loop, bit for bit those
+    of the same campaign with a 0 % spread. Before, the campaign refused the file."""
+    from reqtool.campaign.margins import chunk_margins
+    from reqtool.campaign.runner import run_case
+
+    wind = {"wind": {"factor": {"std": 0.3}}}
+    # the second mode (8 Hz, its notch 2.5 Hz wide): the first's notch is not robust to a
+    # few % (step 7's mode_uncertainty shows it), most such runs would have no margins
+    spread = _file(tmp_path, {"bending": [{}, {"frequency": {"std": "3 %"}}], **wind},
+                   flexible=False, delay=None, name="spread.yaml")
+    still = _file(tmp_path, {"bending": [{}, {"frequency": {"std": "0 %"}}], **wind},
+                  flexible=False, delay=None, name="still.yaml")
+    plan = campaign_plan(spread, margins=True)
+    assert not plan.flies_flex and int(plan.model.flex[pl.FLEX_MODES]) == 0
+    results, inputs = evaluate_samples(plan, 0, 8)
+    assert np.array_equal(results, evaluate_samples(campaign_plan(still, margins=True), 0, 8)[0],
+                          equal_nan=True)
+    assert inputs.flexes is not None and np.ptp(inputs.shown["bending[1].frequency"]) > 0.2
+    metrics, _ = chunk_margins(plan.margins, plan.model.actuator,  # type: ignore[arg-type]
+                               inputs.columns, inputs.scales, inputs.offsets, inputs.omegas,
+                               inputs.zetas, inputs.delays, inputs.flexes,
+                               np.ones(8, dtype=np.bool_))
+    bending = metrics["bending_gain_margin_db"]
+    assert np.isfinite(bending).sum() >= 6, bending
+    assert np.ptp(bending[np.isfinite(bending)]) > 0.1, bending  # dB: each run its own mode
+    for index in (0, 5):
+        step7 = run_case(spread, index)[0].stability
+        assert step7 is not None
+        if math.isfinite(bending[index]):
+            assert step7.min_bending_gain_margin_db == pytest.approx(bending[index], rel=1e-12)
+    status, out, err = cli("campaign", str(spread), "--runs", "20", "--margins")
+    assert status == 0, err
+    assert "bending" in out and "step 7" in out, out
