@@ -267,7 +267,8 @@ def _parameter(spec: AnalysisSpec, loaded: LoadedYaml, name: str, item: Dispersi
     else:
         if kinds is not None:
             raise _fail(loaded, path, f"{raw!r} has no unit; give it in {kinds[0].name} (e.g. "
-                        f"'{raw} {kinds[0].canonical}', absolute) or in % (relative)")
+                        f"'{raw} {kinds[0].canonical.replace('**', '^')}', absolute) or in % "
+                        "(relative)")
         relative, value = False, float(raw)
     if not math.isfinite(value):
         raise _fail(loaded, path, f"the {label} must be finite")

@@ -196,7 +196,7 @@ def text_report(result: CampaignResult) -> str:
     lines.append("")
     lines.append("  worst cases (re-run one alone: reqtool analyze "
                  f"{s['file']} --case N --seed {s['seed']}):")
-    for name, (label, unit, _) in SHOWN.items():
+    for name, (label, unit, _) in metrics_shown.items():  # with --margins, theirs too
         worst = s["metrics"][name]["worst"][:3]
         if worst:
             shown = ", ".join(f"case {c['case']} ({_n(c['value'])}{unit}{_profile(c)})"

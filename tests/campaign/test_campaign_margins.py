@@ -9,6 +9,7 @@ from __future__ import annotations
 import copy
 import json
 import math
+import re
 from pathlib import Path
 from typing import Any
 
@@ -117,6 +118,14 @@ def test_the_cli_prints_the_margins_only_when_asked(tmp_path: Path, cli: Any) ->
     assert status == 0, err
     assert "step 7 phase margin" in out
     assert "P(step 7's criteria met at every frozen time) = " in out
+    # the worst cases name the runs with the least margins (JSON's, in the text too), so
+    # that the one to re-run with analyze --case can be read off
+    status, raw, err = cli("campaign", str(path), "--runs", "8", "--margins", "--format",
+                           "json")
+    assert status == 0, err
+    worst = json.loads(raw)["metrics"]["phase_margin_deg"]["worst"][0]
+    worst_line = out[out.index("worst cases"):]
+    assert re.search(rf"step 7 phase margin: case {worst['case']} \(", worst_line), worst_line
     status, out, err = cli("campaign", str(path), "--runs", "8", "--format", "json")
     assert status == 0, err
     summary = json.loads(out)

@@ -199,6 +199,8 @@ def test_other_correlation_defects(cli: Any, tmp_path: Path, correlation: dict[s
 @pytest.mark.parametrize(("section", "expected"), [
     ({"vehicle": {"mu_alpha": {"std": "0.3 m/s"}}}, "this field takes per second squared"),
     ({"vehicle": {"mu_alpha": {"std": 0.3}}}, "0.3 has no unit"),
+    # the unit suggested as the files write it (1/s^2), not pint's 1/s**2
+    ({"vehicle": {"mu_alpha": {"std": 0.3}}}, "(e.g. '0.3 1/s^2', absolute)"),
     ({"wind": {"factor": {"std": "0.3 m/s"}}}, "dimensionless"),
     ({"actuator": {"bandwidth": {"std": "10 %"}}}, "the actuator has no bandwidth"),
     ({"vehicle": {"mu_alpha": {"distribution": "uniform", "std": "10 %"}}},
