@@ -67,6 +67,14 @@ class ModeResult:
     stabilised: str = "gain"  # "gain" or "phase"
 
 
+# The criteria a frozen time is judged by (``StabilityPoint.failed``): key -> what fails.
+CRITERIA = {"gain_margin_low": "gain margin below crossover",
+            "gain_margin_high": "gain margin above crossover",
+            "phase_margin": "phase margin",
+            "bending": "a bending mode neither gain- nor phase-stabilised enough",
+            "nyquist": "Nyquist count disagrees with the eigenvalues"}
+
+
 @dataclass(slots=True)
 class StabilityPoint:
     """The margins at one frozen time (dB, degrees, Hz, s)."""
@@ -82,6 +90,8 @@ class StabilityPoint:
     delay_margin_s: float | None
     bending: list[ModeResult] = field(default_factory=list)
     failures: list[str] = field(default_factory=list)
+    # which criteria fail (``CRITERIA``' keys), one per failure text kind
+    failed: set[str] = field(default_factory=set)
     margins_reason: str | None = None  # why the margins are None (an unstable loop)
     verdict: str = STABLE  # STABLE, DRIFT or UNSTABLE
     drift_time_to_double_s: float | None = None
@@ -280,6 +290,7 @@ def _judge(point: StabilityPoint, m: mg.LoopMargins, criteria: StabilityCriteria
     bpm = criteria.bending_phase_margin.value if criteria.bending_phase_margin else None
     fail, terms = point.failures, [math.inf]
     if not m.nyquist_consistent:
+        point.failed.add("nyquist")
         fail.append(f"the Nyquist count (N = {m.encirclements} encirclements of -1 with "
                     f"P = {m.open_loop_unstable} unstable open-loop poles) disagrees with "
                     f"the {m.closed_loop_unstable} unstable closed-loop eigenvalues: the "
@@ -290,6 +301,7 @@ def _judge(point: StabilityPoint, m: mg.LoopMargins, criteria: StabilityCriteria
     if point.gain_margin_low_db is not None:
         terms.append(_relative(point.gain_margin_low_db, gm))
         if point.gain_margin_low_db < gm:
+            point.failed.add("gain_margin_low")
             fail.append(f"gain margin below crossover {point.gain_margin_low_db:.3g} dB < "
                         f"{gm:g} dB")
     above = [c for c in m.phase_crossovers if c.factor > 1.0 and c.mode not in by_gain]
@@ -297,10 +309,12 @@ def _judge(point: StabilityPoint, m: mg.LoopMargins, criteria: StabilityCriteria
         nearest = min(above, key=lambda c: c.factor)
         terms.append(_relative(nearest.margin_db, gm))
         if nearest.margin_db < gm:
+            point.failed.add("gain_margin_high")
             fail.append(f"gain margin above crossover {nearest.margin_db:.3g} dB < {gm:g} dB"
                         f" (at {nearest.omega / TWO_PI:.3g} Hz)")
     rigid = [c for c in m.gain_crossovers if c.mode not in by_phase]
     if not rigid:
+        point.failed.add("phase_margin")
         fail.append("no gain crossover outside the modes' resonances" if m.gain_crossovers
                     else "no gain crossover")
         terms.append(-1.0)
@@ -309,6 +323,7 @@ def _judge(point: StabilityPoint, m: mg.LoopMargins, criteria: StabilityCriteria
         margin = abs(worst.phase_margin_deg)
         terms.append(_relative(margin, pm))
         if margin < pm:
+            point.failed.add("phase_margin")
             fail.append(f"phase margin {margin:.3g}° < {pm:g}°"
                         + ("" if worst.omega == m.crossover else
                            f" (at {worst.omega / TWO_PI:.3g} Hz)"))
@@ -324,6 +339,7 @@ def _judge(point: StabilityPoint, m: mg.LoopMargins, criteria: StabilityCriteria
                                         mode.gain_margin_db, mode.phase_margin_deg,
                                         ok_gain or ok_phase, mode.stabilised))
         if not (ok_gain or ok_phase):
+            point.failed.add("bending")
             text = (f"bending mode {mode.omega / TWO_PI:.3g} Hz gain margin "
                     f"{mode.gain_margin_db:.3g} dB < {bgm:g} dB")
             if bpm is not None:

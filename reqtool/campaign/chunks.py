@@ -242,12 +242,14 @@ def evaluate_chunk(plan: CampaignPlan, index: int, start: int, stop: int) -> Chu
         "unstable": status == ck.RUN_UNSTABLE,
     }
     if plan.margins is not None:  # step 7 per run: none for a run without values
+        failing: dict[str, npt.NDArray[np.bool_]] = {}
         margins, met = chunk_margins(
             plan.margins, plan.model.actuator, inputs.columns, inputs.scales, inputs.offsets,
             inputs.omegas, inputs.zetas, inputs.delays, inputs.flexes,
-            ~failed & (status != ck.RUN_UNSTABLE))
+            ~failed & (status != ck.RUN_UNSTABLE), failing)
         metrics.update(margins)
         flags[MET] = met
+        flags.update(failing)
     stats = CampaignStats()
     stats.add(start, metrics, flags, inputs.shown,
               inputs.profiles if plan.has_profiles else None,

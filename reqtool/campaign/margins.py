@@ -24,6 +24,7 @@ import numpy.typing as npt
 from reqtool.analyze.flight import FlightModel
 from reqtool.analyze.spec import AnalysisSpec
 from reqtool.analyze.stability import (
+    CRITERIA,
     ActuatorCase,
     FrozenLoop,
     StabilityPoint,
@@ -50,6 +51,8 @@ MARGIN_METRICS: dict[str, tuple[bool, str]] = {
                                       "their resonances (dB; < 0: not gain-stabilised)"),
 }
 MET = "margins_met"  # the counter of runs meeting every stability criterion at every time
+# the counters of runs with margins that fail one criterion at some frozen time
+FAILING = {key: f"{MET}.failing.{key}" for key in CRITERIA}
 
 
 @dataclass(frozen=True, slots=True)
@@ -116,13 +119,18 @@ def least_margins(points: list[StabilityPoint]) -> tuple[dict[str, float], bool]
 def chunk_margins(mp: MarginPlan, actuator_model: int, columns: npt.NDArray[np.int64],
                   scales: FloatArray, offsets: FloatArray, omegas: FloatArray,
                   zetas: FloatArray, delays: FloatArray, flexes: FloatArray | None,
-                  valid: BoolArray) -> tuple[dict[str, FloatArray], BoolArray]:
+                  valid: BoolArray, failing: dict[str, BoolArray] | None = None,
+                  ) -> tuple[dict[str, FloatArray], BoolArray]:
     """The margins of every run of a chunk (NaN and not met where ``valid`` is False): the
     frozen loops of all its runs evaluated at once (``stability.evaluate_points``: the
-    margins of step 7, in batches), then each run's least over its times."""
+    margins of step 7, in batches), then each run's least over its times. ``failing``, if
+    given, receives per criterion (``FAILING``' names) whether each run with margins fails
+    it at some frozen time."""
     n = valid.size
     metrics = {name: np.full(n, math.nan) for name in MARGIN_METRICS}
     met = np.zeros(n, dtype=np.bool_)
+    if failing is not None:
+        failing.update({name: np.zeros(n, dtype=np.bool_) for name in FAILING.values()})
     runs = np.flatnonzero(valid)
     cases: list[tuple[FrozenLoop, ActuatorCase]] = []
     for i in runs:
@@ -133,14 +141,19 @@ def chunk_margins(mp: MarginPlan, actuator_model: int, columns: npt.NDArray[np.i
     points = evaluate_points(cases, mp.criteria, disk=False)
     times = mp.times.size
     for j, i in enumerate(runs):
-        values, ok = least_margins(points[j * times:(j + 1) * times])
+        own = points[j * times:(j + 1) * times]
+        values, ok = least_margins(own)
         for name, value in values.items():
             metrics[name][i] = value
         met[i] = ok
+        if failing is not None and all(p.has_margins for p in own):
+            for key in set().union(*(p.failed for p in own)):
+                failing[FAILING[key]][i] = True
     return metrics, met
 
 
 __all__ = [
+    "FAILING",
     "MARGIN_METRICS",
     "MET",
     "MarginPlan",

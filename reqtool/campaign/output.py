@@ -6,6 +6,7 @@ import json
 import math
 from typing import Any
 
+from reqtool.analyze.stability import CRITERIA
 from reqtool.campaign.runner import PROFILE_INPUT, CampaignResult
 from reqtool.finite_json import finite_json
 from reqtool.load.quantities import format_number
@@ -134,6 +135,26 @@ def _load_lines(s: dict[str, Any]) -> list[str]:
     return lines
 
 
+def _failing_lines(result: CampaignResult, met: dict[str, Any]) -> list[str]:
+    """Which of step 7's criteria the runs with margins fail (at some frozen time), with
+    the file's bound: so that a low P(criteria met) says why."""
+    failing = {k: n for k, n in met.get("failing", {}).items() if n}
+    plan = result.plan.margins
+    if not failing or plan is None:
+        return []
+    c = plan.criteria
+    bounds = {"gain_margin_low": f" ≥ {c.gain_margin.value:g} dB",
+              "gain_margin_high": f" ≥ {c.gain_margin.value:g} dB",
+              "phase_margin": f" ≥ {c.phase_margin.value:g}°",
+              "bending": f" (≥ {c.bending_gain_margin.value:g} dB at the resonance"
+                         + (f" or ≥ {c.bending_phase_margin.value:g}° phase"
+                            if c.bending_phase_margin else "") + ")",
+              "nyquist": ""}
+    cells = [f"{CRITERIA[key]}{bounds[key]}: {count} run{'' if count == 1 else 's'}"
+             for key, count in failing.items()]
+    return ["      not met by runs with margins (a run may fail several): " + "; ".join(cells)]
+
+
 def text_report(result: CampaignResult) -> str:
     s = result.summary()
     search_max = result.plan.model.search[1]
@@ -184,6 +205,7 @@ def text_report(result: CampaignResult) -> str:
         if name == "margins_met":
             lines.append("      the run's own loop at step 7's frozen times against "
                          "stability.criteria; an unstable or blown-up run does not meet them")
+            lines += _failing_lines(result, p)
         if name == "unstable":
             lines.append("      the run's own loop unstable at a time of the window, or its "
                          "response growing: no value of theirs enters a metric")

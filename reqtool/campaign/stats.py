@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from reqtool.campaign.margins import MARGIN_METRICS, MET
+from reqtool.campaign.margins import FAILING, MARGIN_METRICS, MET
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -237,12 +237,15 @@ def _probabilities(runs: int, counters: dict[str, int]) -> dict[str, Any]:
     """P(loss of control), P(saturation) and P(unstable loop), each over the runs that did
     not blow up (so the three add up: an unstable run is neither of the other two)."""
     flown = runs - counters["blew_up"]
-    probabilities = {}
+    probabilities: dict[str, dict[str, Any]] = {}
     for name in ("lost_control", "saturated", "unstable") + ((MET,) if MET in counters else ()):
         low, high = clopper_pearson(counters[name], flown)
         probabilities[name] = {"count": counters[name], "runs": flown,
                                "probability": counters[name] / flown if flown else None,
                                "ci_low": low, "ci_high": high}
+    if MET in counters:  # the runs with margins failing each criterion at some frozen time
+        probabilities[MET]["failing"] = {key: counters.get(name, 0)
+                                         for key, name in FAILING.items()}
     return probabilities
 
 
@@ -259,7 +262,7 @@ class GroupStats:
         self.runs += len(next(iter(metrics.values())))
         for name, values in metrics.items():
             self.sketches.setdefault(name, Sketch()).add(values)
-        for name in (*COUNTERS, MET):
+        for name in (*COUNTERS, MET, *FAILING.values()):
             if name in flags:
                 self.counters[name] = self.counters.get(name, 0) + int(
                     np.count_nonzero(flags[name]))
@@ -323,7 +326,7 @@ class CampaignStats:
             chosen = [int(i) for i in order[:WORST] if not math.isnan(values[i])]
             self.worst.setdefault(name, Worst(high)).offer(
                 [self._case(start, i, name, metrics, inputs) for i in chosen])
-        for name in (*COUNTERS, MET):
+        for name in (*COUNTERS, MET, *FAILING.values()):
             if name in flags:
                 self.counters[name] = self.counters.get(name, 0) + int(
                     np.count_nonzero(flags[name]))

@@ -172,3 +172,47 @@ def test_verify_runs_the_campaign_with_margins_for_a_margin_link(
     least = run_campaign(campaign_plan(path, margins=True)).summary()["metrics"][
         "phase_margin_deg"]["min"]
     assert f"campaign.min.phase_margin_deg = {least:.3g}" in json.dumps(found)
+
+
+def test_the_criteria_each_run_fails_are_those_its_margins_miss(cli: Any) -> None:
+    """Per run with margins, the criteria it fails (``failing``) are exactly those whose
+    least margin over the frozen times is below the file's bound (VLS-1: no mode is
+    phase-stabilised, so every gain and phase crossover is judged as the metrics take
+    them), and a run meets the criteria exactly when it fails none; the text and JSON
+    count them, so that P(criteria met) = 0 % says why (VLS-1's phase margin < 30°)."""
+    import numpy as np
+
+    from reqtool.campaign.margins import FAILING
+    from tests.conftest import ROOT
+
+    analysis = ROOT / "analyses" / "vls1.yaml"
+    plan = campaign_plan(analysis, margins=True)
+    assert plan.margins is not None
+    criteria = plan.margins.criteria
+    inputs = sample_inputs(plan, 0, 12)
+    failing: dict[str, Any] = {}
+    metrics, met = chunk_margins(plan.margins, plan.model.actuator, inputs.columns,
+                                 inputs.scales, inputs.offsets, inputs.omegas, inputs.zetas,
+                                 inputs.delays, inputs.flexes, np.ones(12, dtype=np.bool_),
+                                 failing)
+    with_margins = np.isfinite(metrics["phase_margin_deg"])
+    assert with_margins.sum() >= 10
+    expected = {
+        "phase_margin": metrics["phase_margin_deg"] < criteria.phase_margin.value,
+        "gain_margin_low": metrics["gain_margin_low_db"] < criteria.gain_margin.value,
+        "gain_margin_high": metrics["gain_margin_high_db"] < criteria.gain_margin.value,
+        "bending": metrics["bending_gain_margin_db"] < criteria.bending_gain_margin.value}
+    for key, values in expected.items():
+        assert np.array_equal(failing[FAILING[key]][with_margins], values[with_margins]), key
+    assert failing[FAILING["phase_margin"]][with_margins].all()  # VLS-1: < 30° somewhere
+    any_failing = np.any([failing[name] for name in FAILING.values()], axis=0)
+    assert np.array_equal(met[with_margins], ~any_failing[with_margins])
+    status, out, err = cli("campaign", str(analysis), "--runs", "12", "--margins", "--format",
+                           "json")
+    assert status == 0, err
+    counted = json.loads(out)["probabilities"]["margins_met"]["failing"]
+    assert counted["phase_margin"] == int(failing[FAILING["phase_margin"]].sum())
+    status, out, err = cli("campaign", str(analysis), "--runs", "12", "--margins")
+    assert status == 0, err
+    assert re.search(r"not met by runs with margins .*phase margin ≥ 30°: "
+                     rf"{counted['phase_margin']} runs", out), out
