@@ -122,7 +122,12 @@ def steps_table(result: AnalysisResult) -> str:
                   f"{s.no_value_reason}; a value from a diverging flight would be worse "
                   "than none", ""]
     elif s.flight_loop == "drift":
-        lines += [f"  note: the loop the flights fly drifts (a real unstable pole, time to "
+        flex = result.model.flex
+        rigid = not (flex[pl.FLEX_MODES] or flex[pl.FLEX_FILTER_STATES])
+        which = ("the rigid loop the flights fly (simulation.flexible_body: false; step 7's "
+                 "loop, with the modes and filters, has its own poles)" if rigid
+                 and result.stability is not None else "the loop the flights fly")
+        lines += [f"  note: {which} drifts (a real unstable pole, time to "
                   f"double ≥ {n(s.flight_loop_drift_time_to_double_s, 3)} s, longer than "
                   "the drift threshold): flown, and the values hold", ""]
     lines += [f"  {step:<3} {what:<{width}}  {value}" for step, what, value in rows]

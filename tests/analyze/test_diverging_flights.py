@@ -180,7 +180,11 @@ def test_a_drift_pole_is_flown_and_reported_not_refused(cli: Cli, tmp_path: Path
     assert window["verdict"] == "drift" and window["only_drift"] is True
     assert window["unstable_intervals_s"] == []
     status, text, _ = cli("analyze", str(path), "--no-plots", "--out", str(tmp_path / "o"))
-    assert status == 0 and "the loop the flights fly drifts" in text
+    # the flights fly the rigid loop (flexible_body: false), step 7 the one with modes and
+    # filters: the note says which, so that its time to double and step 7's are not read
+    # as two figures of one loop
+    assert status == 0 and "the rigid loop the flights fly (simulation.flexible_body: " \
+        "false; step 7's loop, with the modes and filters, has its own poles) drifts" in text
     assert "raise K_p" not in text
     # with a stricter threshold (100 s) the same pole is an instability: no values
     data["stability"]["criteria"]["min_time_to_double"] = "100 s"
