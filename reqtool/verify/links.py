@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
+from pathlib import Path
 
 from reqtool.analyze.six_steps import FLOWN_RESULTS, NO_VALUE_KEY
 from reqtool.analyze.stability_robust import RESULT_NAMES as ROBUST_NAMES
@@ -188,6 +190,7 @@ def _evaluate(req: AnyRequirement, link: VerificationLink, store: ArtifactStore,
                     f"runs); it gives e.g.: {', '.join((shown or campaign.names())[:6])}")
             _compare(req, link, outcome, link.result, value,
                      f"campaign of {link.artifact}, {campaign.runs} runs, seed {campaign.seed}")
+            _criteria_note(req, link, path, outcome)
             return
         no_value = record.steps.get(NO_VALUE_KEY)
         flown = link.result in FLOWN_RESULTS or link.result.startswith(FLOWN_LOAD_PREFIXES)
@@ -217,6 +220,7 @@ def _evaluate(req: AnyRequirement, link: VerificationLink, store: ArtifactStore,
                                  f"result '{link.result}'; use one of: "
                                  f"{', '.join(record.numeric_names())}")
         _compare(req, link, outcome, link.result, value, f"analysis {link.artifact}")
+        _criteria_note(req, link, path, outcome)
     elif path.suffix in EVIDENCE_SUFFIXES:
         evidence = store.evidence_file(path)
         outcome.inputs[evidence.file] = store.fingerprint(path)
@@ -233,6 +237,34 @@ def _evaluate(req: AnyRequirement, link: VerificationLink, store: ArtifactStore,
         raise ArtifactError("unknown-artifact", f"artifact '{link.artifact}' is neither an "
                             "analysis file (.yaml) nor test evidence (.csv, or JUnit XML "
                             ".xml for a test)")
+
+
+def _criteria_note(req: AnyRequirement, link: VerificationLink, path: Path,
+                   outcome: LinkOutcome) -> None:
+    """A margin requirement verified by an analysis whose own ``stability.criteria`` ask for
+    another margin (they judge step 7's "criteria met" and size the actuator bandwidth it
+    derives): said beside the verdict, so that two thresholds for one loop are not read as
+    one, nor the derived bandwidth as sized for this requirement."""
+    if not isinstance(req, StabilityMargin) or link.result is None:
+        return
+    from reqtool.analyze.spec import load_spec
+    from reqtool.analyze.stability_spec import StabilityCriteria
+
+    spec, _ = load_spec(path, display=link.artifact)
+    criteria = spec.stability.criteria if spec.stability is not None else StabilityCriteria()
+    if "phase_margin" in link.result and req.phase_margin is not None:
+        what, own, theirs, unit = ("phase", req.phase_margin.value,
+                                   criteria.phase_margin.value, "°")
+    elif "gain_margin" in link.result and "bending" not in link.result \
+            and req.gain_margin is not None:
+        what, own, theirs, unit = "gain", req.gain_margin.value, criteria.gain_margin.value, " dB"
+    else:
+        return
+    if math.isclose(own, theirs, rel_tol=1e-9, abs_tol=1e-12):
+        return
+    outcome.detail += (f"; note: {link.artifact} judges step 7 by {what} margin ≥ "
+                       f"{theirs:g}{unit} (its stability.criteria: the verdicts 'criteria "
+                       f"met' and the bandwidth search), not this requirement's {own:g}{unit}")
 
 
 def _check_loop(req: AnyRequirement, link: VerificationLink, suffix: str) -> None:

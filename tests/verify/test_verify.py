@@ -43,12 +43,30 @@ def test_bundled_vls1_project_verifies(project: Path) -> None:
     assert gain.status == "pass" and gain.criterion == "gain_margin <= result"
     assert gain.result == "stability.min_gain_margin_db"
     assert phase.status == "fail" and phase.criterion == "phase_margin <= result"
+    # the analysis's own criteria (30°) are not the requirement's (45°): said beside it
     assert phase.detail == ("stability.min_phase_margin_deg = 25.52° found, required >= 45° "
-                            "(the requirement's phase_margin; analysis analyses/vls1.yaml)")
+                            "(the requirement's phase_margin; analysis analyses/vls1.yaml); "
+                            "note: analyses/vls1.yaml judges step 7 by phase margin ≥ 30° "
+                            "(its stability.criteria: the verdicts 'criteria met' and the "
+                            "bandwidth search), not this requirement's 45°")
+    assert "note:" not in gain.detail  # 6 dB in both
     assert result.exit_status == 1  # that failure
     assert set(by_id["VLS-TVC-2"].inputs) == {"analyses/vls1.yaml", "evidence/vls1_step_3deg.csv",
                                               "analyses/vls1.yaml#dispersions"}  # a campaign
     assert set(by_id["VLS-TVC-1"].inputs) == {"analyses/vls1.yaml"}  # six steps only
+
+
+def test_a_margin_requirement_equal_to_the_analysis_criteria_has_no_note(
+        project: Path) -> None:
+    """With the requirement's phase margin that of the analysis file's criteria (30°), the
+    link says nothing more than its verdict (the same threshold: nothing to reconcile)."""
+    doc = project / "requirements" / "vls1.yaml"
+    doc.write_text(doc.read_text().replace("phase_margin: 45 deg", "phase_margin: 30 deg"))
+    result = verify_project([project / "requirements"], plots=False)
+    stability = next(v for v in result.verdicts if v.id == "VLS-TVC-7")
+    phase = stability.links[1]
+    assert phase.status == "fail" and "required >= 30°" in phase.detail
+    assert "note:" not in phase.detail
 
 
 def test_failed_verdict_carries_the_numbers(project: Path) -> None:
