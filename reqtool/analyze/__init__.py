@@ -116,8 +116,10 @@ def load_analysis(path: Path | str, display: str | None = None, *,
     path = Path(path)
     spec, loaded = read if read is not None else load_spec(path, display=display)
     model = build_flight(spec, loaded, path.parent)
-    if spec.dispersions is not None:  # after the model: its grid bounds table offsets
-        check_dispersions(spec, loaded, model.grid)
+    if spec.dispersions is not None:  # after the model: its rows bound table offsets
+        from reqtool.analyze.stability import judged_rows
+
+        check_dispersions(spec, loaded, judged_rows(spec, model))
     digest = hashlib.sha256()
     try:
         digest.update(path.read_bytes())

@@ -82,7 +82,8 @@ KINDS: dict[str, tuple[tuple[QuantityKind, ...] | None, int | None]] = {
 # sign), which no ±x % uncertainty means. With an absolute spread the table is flown plus
 # δ: every flown row must stay in the range the file's own schema gives that column
 # (``table_domain``: u and μ_β > 0; Z_α, μ_q and the gains ≥ 0; Z_β and μ_α signed), a
-# bound on δ from the column's least flown value (``table_offset_bounds``).
+# bound on δ from the column's least value over every row a run's loop is flown or judged
+# at (the flights' grid and step 7's frozen rows: ``table_offset_bounds``).
 BOUNDS: dict[str, tuple[float, bool, float, bool]] = {
     "actuator.beta_max": (0.0, False, math.inf, False),
     "actuator.bandwidth": (0.0, False, math.inf, False),
@@ -224,18 +225,20 @@ def _check_target(spec: AnalysisSpec, loaded: LoadedYaml, name: str) -> None:
                         f"{where[3]}; disperse the parameters of its own kind")
 
 
-def check_flex_dispersions(spec: AnalysisSpec, loaded: LoadedYaml, margins: bool) -> None:
+def check_flex_dispersions(spec: AnalysisSpec, loaded: LoadedYaml, margins: bool,
+                           advice: str) -> None:
     """A dispersed mode or filter must reach something: the flights fly them
     (``simulation.flexible_body: true``) or step 7's margins per run are computed
     (``margins``; step 7 always has the modes and filters). Called when a campaign is
-    planned, which knows whether it computes margins."""
+    planned (or a case re-run), which knows whether margins are computed; ``advice`` is how
+    that caller gets them (``pass --margins``)."""
     if spec.simulation.flexible_body or margins or spec.dispersions is None:
         return
     for name, _ in spec.dispersions.items():
         if name.startswith(("bending[", "controller.filters[")):
             raise _fail(loaded, name_path(name), "the campaign flies the rigid loop "
                         "(simulation.flexible_body: false) and computes no step-7 margins: "
-                        "a dispersed mode or filter would change nothing; pass --margins "
+                        f"a dispersed mode or filter would change nothing; {advice} "
                         "(step 7 always has the modes and filters), set "
                         "simulation.flexible_body: true, or drop it")
 
@@ -351,8 +354,9 @@ def _share_outside(distribution: str, spread: float, nominal: float,
 def dispersion_plan(spec: AnalysisSpec, loaded: LoadedYaml, grid: FloatArray,
                     ) -> tuple[list[Parameter], FloatArray]:
     """The dispersed inputs and the correlation factor L (identity without a matrix);
-    ``grid`` is the flight model's coefficient grid (``FlightModel.grid``: the rows flown),
-    which bounds an absolute offset of a table input (``table_offset_bounds``)."""
+    ``grid`` holds every coefficient row a run's loop is flown or judged at
+    (``stability.judged_rows``: the flights' grid and step 7's frozen rows), which bound an
+    absolute offset of a table input (``table_offset_bounds``)."""
     dispersions = spec.dispersions
     if dispersions is None:
         raise SourceError(loaded.file, "no 'dispersions:' section: a campaign needs one, "
@@ -411,9 +415,9 @@ def _correlation_factor(parameters: list[Parameter], names: list[str],
 
 
 def check_dispersions(spec: AnalysisSpec, loaded: LoadedYaml, grid: FloatArray) -> None:
-    """Validate the ``dispersions:`` section (called by ``load_analysis`` with the flight
-    model's ``grid``). A CSV profile's file is read, and checked, when a campaign is planned
-    (``reqtool.campaign.runner.campaign_plan``)."""
+    """Validate the ``dispersions:`` section (called by ``load_analysis`` with every row a
+    run's loop is flown or judged at, ``stability.judged_rows``). A CSV profile's file is
+    read, and checked, when a campaign is planned (``campaign.runner.campaign_plan``)."""
     profile_candidates(spec, loaded)
     dispersion_plan(spec, loaded, grid)
 

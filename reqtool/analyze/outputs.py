@@ -122,11 +122,16 @@ def steps_table(result: AnalysisResult) -> str:
                   f"{s.no_value_reason}; a value from a diverging flight would be worse "
                   "than none", ""]
     elif s.flight_loop == "drift":
-        flex = result.model.flex
-        rigid = not (flex[pl.FLEX_MODES] or flex[pl.FLEX_FILTER_STATES])
+        def has_flex(flex: np.ndarray) -> bool:
+            return bool(flex[pl.FLEX_MODES] or flex[pl.FLEX_FILTER_STATES])
+
+        # step 7 judges another loop when the flights leave out modes or filters it has
+        other = (result.stability is not None and bool(result.stability.loops)
+                 and has_flex(result.stability.loops[0].flex)
+                 and not has_flex(result.model.flex))
         which = ("the rigid loop the flights fly (simulation.flexible_body: false; step 7's "
-                 "loop, with the modes and filters, has its own poles)" if rigid
-                 and result.stability is not None else "the loop the flights fly")
+                 "loop, with the modes and filters, has its own poles)" if other
+                 else "the loop the flights fly")
         lines += [f"  note: {which} drifts (a real unstable pole, time to "
                   f"double ≥ {n(s.flight_loop_drift_time_to_double_s, 3)} s, longer than "
                   "the drift threshold): flown, and the values hold", ""]

@@ -171,14 +171,26 @@ def frozen_times(spec: AnalysisSpec) -> list[float]:
     return [row.t.value for row in spec.vehicle.table]
 
 
+def judged_rows(spec: AnalysisSpec, model: FlightModel) -> FloatArray:
+    """Every coefficient row a campaign run's loop is flown or judged at: the flights' grid
+    and step 7's frozen rows (``frozen_loops``: by default every vehicle-table row, also
+    outside the simulated window). An offset of a table input is bounded over these."""
+    times = np.array(frozen_times(spec), dtype=np.float64)
+    rows = coefficient_rows(spec, times, model.wind, _designed_gains(model))
+    return np.ascontiguousarray(np.vstack([model.grid, rows]))
+
+
+def _designed_gains(model: FlightModel) -> tuple[list[float], FloatArray] | None:
+    if not model.gains_designed:
+        return None
+    return ([g[0] for g in model.gains_designed],
+            np.array([g[1:] for g in model.gains_designed]))
+
+
 def frozen_loops(spec: AnalysisSpec, model: FlightModel) -> list[FrozenLoop]:
     """The loop at every frozen time, from the coefficient rows the kernel flies."""
     times = np.array(frozen_times(spec), dtype=np.float64)
-    gains = None
-    if model.gains_designed:
-        gains = ([g[0] for g in model.gains_designed],
-                 np.array([g[1:] for g in model.gains_designed]))
-    rows = coefficient_rows(spec, times, model.wind, gains)
+    rows = coefficient_rows(spec, times, model.wind, _designed_gains(model))
     table = mode_rows(spec)
     modes = [(float(w), float(z)) for w, z in zip(table[:, pl.MODE_OMEGA],
                                                    table[:, pl.MODE_ZETA], strict=True)]

@@ -43,7 +43,7 @@ from reqtool.analyze.flex import FlexTemplate
 from reqtool.analyze.flight import FlightModel, check_step
 from reqtool.analyze.six_steps import run_six_steps
 from reqtool.analyze.spec import AnalysisSpec
-from reqtool.analyze.stability import ActuatorCase, LoopDispersion
+from reqtool.analyze.stability import ActuatorCase, LoopDispersion, judged_rows
 from reqtool.analyze.stability_search import run_stability
 from reqtool.analyze.stability_sweep import (
     SweptLoop,
@@ -94,9 +94,9 @@ def campaign_plan(path: Path | str, seed: int | None = None, display: str | None
     or the margins (``check_flex_dispersions``): for a plan that only compiles kernels."""
     analysis = load_analysis(path, display)
     spec, loaded, model = analysis.spec, analysis.source, analysis.model
-    parameters, factor = dispersion_plan(spec, loaded, model.grid)
+    parameters, factor = dispersion_plan(spec, loaded, judged_rows(spec, model))
     if require_use:
-        check_flex_dispersions(spec, loaded, bool(margins))
+        check_flex_dispersions(spec, loaded, bool(margins), "pass --margins")
     dispersions = spec.dispersions
     assert dispersions is not None
     winds = np.ascontiguousarray(model.grid[:, pl.WIND]).reshape(1, -1)
@@ -258,7 +258,8 @@ def case_model(plan: CampaignPlan, index: int) -> tuple[FlightModel, float, dict
 def input_units(path: Path | str) -> dict[str, str]:
     """The unit of each sampled input as ``sample_inputs`` shows it ("" dimensionless)."""
     analysis = load_analysis(path)
-    parameters, _ = dispersion_plan(analysis.spec, analysis.source, analysis.model.grid)
+    parameters, _ = dispersion_plan(analysis.spec, analysis.source,
+                                    judged_rows(analysis.spec, analysis.model))
     units = {}
     for p in parameters:
         key = p.name if p.column is None else p.name + (" ×" if p.relative else " +")
@@ -273,7 +274,8 @@ def run_case(path: Path | str, index: int, seed: int | None = None,
     # step 7 on the run's own loop when the file has a stability section: its dispersed
     # modes and filters reach the margins even where the flights are rigid
     plan = campaign_plan(path, seed, require_use=False)
-    check_flex_dispersions(analysis.spec, analysis.source, analysis.spec.stability is not None)
+    check_flex_dispersions(analysis.spec, analysis.source, analysis.spec.stability is not None,
+                           "add a 'stability:' section (step 7 then judges each run's modes)")
     model, wind_factor, shown = case_model(plan, index)
     # a step outside RK4's region on this run's own loop: a blow-up in the campaign, and the
     # same located error here (at the frozen times the campaign checks it at)

@@ -250,8 +250,11 @@ def _criteria_note(req: AnyRequirement, link: VerificationLink, path: Path,
     from reqtool.analyze.spec import load_spec
     from reqtool.analyze.stability_spec import StabilityCriteria
 
+    if "disk" in link.result:  # the disk margins are reported, never judged by criteria
+        return
     spec, _ = load_spec(path, display=link.artifact)
-    criteria = spec.stability.criteria if spec.stability is not None else StabilityCriteria()
+    section = spec.stability
+    criteria = section.criteria if section is not None else StabilityCriteria()
     if "phase_margin" in link.result and req.phase_margin is not None:
         what, own, theirs, unit = ("phase", req.phase_margin.value,
                                    criteria.phase_margin.value, "°")
@@ -262,9 +265,14 @@ def _criteria_note(req: AnyRequirement, link: VerificationLink, path: Path,
         return
     if math.isclose(own, theirs, rel_tol=1e-9, abs_tol=1e-12):
         return
+    which = ("its stability.criteria" if section is not None and "criteria" in
+             section.model_fields_set else "the default criteria: the file states none")
+    uses = "the verdicts 'criteria met'" + (
+        " and the bandwidth search" if section is not None
+        and section.bandwidth_search is not None else "")
     outcome.detail += (f"; note: {link.artifact} judges step 7 by {what} margin ≥ "
-                       f"{theirs:g}{unit} (its stability.criteria: the verdicts 'criteria "
-                       f"met' and the bandwidth search), not this requirement's {own:g}{unit}")
+                       f"{theirs:g}{unit} ({which}: {uses}), not this requirement's "
+                       f"{own:g}{unit}")
 
 
 def _check_loop(req: AnyRequirement, link: VerificationLink, suffix: str) -> None:

@@ -186,6 +186,13 @@ def test_a_drift_pole_is_flown_and_reported_not_refused(cli: Cli, tmp_path: Path
     assert status == 0 and "the rigid loop the flights fly (simulation.flexible_body: " \
         "false; step 7's loop, with the modes and filters, has its own poles) drifts" in text
     assert "raise K_p" not in text
+    # without modes and filters step 7 judges the loop the flights fly: no such remark
+    plain = {k: v for k, v in data.items() if k != "bending"}
+    plain["controller"] = {k: v for k, v in data["controller"].items() if k != "filters"}
+    status, text, _ = cli("analyze", str(write_variant(tmp_path, plain, "plain.yaml")),
+                          "--no-plots", "--out", str(tmp_path / "p"))
+    assert status == 0 and "note: the loop the flights fly drifts" in text, text
+    assert "has its own poles" not in text
     # with a stricter threshold (100 s) the same pole is an instability: no values
     data["stability"]["criteria"]["min_time_to_double"] = "100 s"
     strict = run_analysis(write_variant(tmp_path, data, "strict.yaml"))

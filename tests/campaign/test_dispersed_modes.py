@@ -189,11 +189,28 @@ def test_with_margins_a_rigid_flight_s_dispersed_modes_reach_step_7_only(
     bending = metrics["bending_gain_margin_db"]
     assert np.isfinite(bending).sum() >= 6, bending
     assert np.ptp(bending[np.isfinite(bending)]) > 0.1, bending  # dB: each run its own mode
-    for index in (0, 5):
-        step7 = run_case(spread, index)[0].stability
+    for index in np.flatnonzero(np.isfinite(bending))[:2]:
+        step7 = run_case(spread, int(index))[0].stability
         assert step7 is not None
-        if math.isfinite(bending[index]):
-            assert step7.min_bending_gain_margin_db == pytest.approx(bending[index], rel=1e-12)
+        assert step7.min_bending_gain_margin_db == pytest.approx(bending[index], rel=1e-12)
     status, out, err = cli("campaign", str(spread), "--runs", "20", "--margins")
     assert status == 0, err
     assert "bending" in out and "step 7" in out, out
+
+
+def test_a_case_of_rigid_flights_without_step_7_says_what_would_judge_its_modes(
+        tmp_path: Path, cli: Any) -> None:
+    """``analyze --case`` of such a file without a 'stability:' section: nothing would judge
+    the run's modes; the located refusal says to add one (``analyze`` has no --margins)."""
+    data = vls1_data()
+    data.pop("stability")
+    data["dispersions"] = {"runs": 50, "seed": 3,
+                           "bending": [{"frequency": {"std": "2 %"}}]}
+    path = write_variant(tmp_path, data, "nostep7.yaml")
+    status, _, err = cli("analyze", str(path), "--case", "1", "--no-plots",
+                         "--out", str(tmp_path / "o"))
+    assert status == 2 and "Traceback" not in err, err
+    match = LOCATION.match(err.strip())
+    assert match is not None, err
+    assert "add a 'stability:' section" in match["message"], match["message"]
+    assert "--margins" not in match["message"]

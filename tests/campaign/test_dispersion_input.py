@@ -136,6 +136,35 @@ def test_an_absolute_table_offset_across_the_schema_range_is_redrawn_and_said(
                                                                     rel=0.25)
 
 
+def test_an_absolute_offset_is_bounded_over_step_7_s_rows_too(tmp_path: Path) -> None:
+    """Step 7 (``--margins``, ``analyze --case``) judges every vehicle-table row, also one
+    outside the simulated window: a row at t = 0 s with μ_β 2 1/s² (the flights start at
+    10 s, where μ_β is 7.1) bounds the offset at δ > -2 1/s², so that no run's step 7 meets
+    a reversed control power (review: the flights' grid alone let 43 of 200 through)."""
+    from reqtool.analyze.spec import load_spec
+    from reqtool.analyze.stability import frozen_times
+    from reqtool.campaign.chunks import sample_inputs
+    from reqtool.campaign.runner import campaign_plan
+    from reqtool.physics import pitch_loop as pl
+    from tests.analyze.helpers import vls1_data
+
+    vehicle = vls1_data()["vehicle"]
+    first = dict(vehicle["table"][0], t="0 s", mu_beta="2 1/s^2")
+    vehicle["table"] = [first, *vehicle["table"]]
+    path = campaign_file(tmp_path, _with(vehicle={"mu_beta": {"std": "3 1/s^2"}}),
+                         vehicle=vehicle)
+    assert 0.0 in frozen_times(load_spec(path)[0])
+    plan = campaign_plan(path)
+    parameter = next(p for p in plan.parameters if p.name == "vehicle.mu_beta")
+    assert parameter.bounds[:2] == (pytest.approx(-2.0), False)
+    assert plan.model.grid[:, pl.MU_BETA].min() == pytest.approx(7.1)  # the flights' least
+    inputs = sample_inputs(plan, 0, 2000)
+    assert inputs.shown["vehicle.mu_beta +"].min() > -2.0
+    share = 0.2525  # Φ(-2/3)
+    assert inputs.redraws["vehicle.mu_beta"] / 2000 == pytest.approx(share / (1 - share),
+                                                                    rel=0.2)
+
+
 def test_an_absolute_offset_of_a_signed_coefficient_is_not_bounded(cli: Any,
                                                                    tmp_path: Path) -> None:
     """μ_α is signed in the schema (> 0 an unstable vehicle, < 0 a stable one): an absolute
