@@ -80,8 +80,8 @@ KINDS: dict[str, tuple[tuple[QuantityKind, ...] | None, int | None]] = {
 # factor 1 + δ, which must stay > 0 (``FACTOR_BOUNDS``): a factor at or below zero would
 # flip or remove the coefficient (an aerodynamically stable vehicle, a gain of the other
 # sign), which no ±x % uncertainty means. With an absolute spread the table is flown plus
-# δ: every flown row must stay in the range the file's own schema gives that column
-# (``table_domain``: u and μ_β > 0; Z_α, μ_q and the gains ≥ 0; Z_β and μ_α signed), a
+# δ: every row flown or judged must stay in the range the file's own schema gives that
+# column (``table_domain``: u and μ_β > 0; Z_α, μ_q and the gains ≥ 0; Z_β and μ_α signed), a
 # bound on δ from the column's least value over every row a run's loop is flown or judged
 # at (the flights' grid and step 7's frozen rows: ``table_offset_bounds``).
 BOUNDS: dict[str, tuple[float, bool, float, bool]] = {
@@ -163,7 +163,7 @@ class Parameter:
             return "factor 1 + δ > 0"
         if self.column is not None:  # an absolute offset of the table (table_offset_bounds)
             sign = "≥" if low_in else ">"
-            return f"+ δ {sign} 0{unit} at every flown row (δ {sign} {low:.6g}{unit})"
+            return f"+ δ {sign} 0{unit} at every row flown or judged (δ {sign} {low:.6g}{unit})"
         if math.isinf(high):
             return f"{'≥' if low_in else '>'} {low:g}{unit}"
         return (f"in {'[' if low_in else '('}{low:g}, {high:g}{']' if high_in else ')'}"

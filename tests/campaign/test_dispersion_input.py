@@ -123,7 +123,7 @@ def test_an_absolute_table_offset_across_the_schema_range_is_redrawn_and_said(
     status, out, err = cli("campaign", str(path), "--runs", "40")
     assert status == 0, err
     sign = "≥" if name == "Z_alpha" else ">"
-    assert re.search(rf"vehicle\.{name} \+ δ {sign} 0 \S+ at every flown row "
+    assert re.search(rf"vehicle\.{name} \+ δ {sign} 0 \S+ at every row flown or judged "
                      rf"\(δ {sign} -{least:g} \S+\): \d+ redrawn", out), out
     plan = campaign_plan(path)
     column = pl.Z_ALPHA if name == "Z_alpha" else pl.MU_BETA
