@@ -299,17 +299,14 @@ def _parameter(spec: AnalysisSpec, loaded: LoadedYaml, name: str, item: Dispersi
         bounds = (0.0, False, frequency, False)  # the nominal frequency, for the share
     parameter = Parameter(name, item.distribution, relative, value, column, nominal,
                           _unit(name, kinds, relative), bounds)
-    if math.isfinite(nominal) or column is not None:
-        if column is not None:  # the factor 1 + δ about 1, or the offset δ about 0
-            absolute, nominal = value, 1.0 if relative else 0.0
-        else:
-            absolute = value * abs(nominal) if relative else value
+    # A table input's bound (a factor 1 + δ > 0, an offset above minus its least row) lies
+    # below the spread's centre, so a symmetric spread puts at most half its draws outside:
+    # those are redrawn and stated, never refused; only a scalar can pass the share.
+    if math.isfinite(nominal):
+        absolute = value * abs(nominal) if relative else value
         share = _share_outside(item.distribution, absolute, nominal, bounds)
         if share > MAX_TRUNCATED_SHARE:
-            side = ("with a factor 1 + δ at or below zero" if column is not None and relative
-                    else f"outside its physical range at a flown row ({name} "
-                         f"{parameter.range_text()})" if column is not None else
-                    "at or below zero" if bounds[0] == 0.0 and math.isinf(bounds[2])
+            side = ("at or below zero" if bounds[0] == 0.0 and math.isinf(bounds[2])
                     else f"outside its physical range ({parameter.range_text()})")
             raise _fail(loaded, path, f"this spread puts {name} {side} in {100 * share:.3g} % "
                         f"of runs: most draws would be redrawn (at most "

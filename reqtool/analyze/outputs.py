@@ -122,8 +122,7 @@ def steps_table(result: AnalysisResult) -> str:
                   f"{s.no_value_reason}; a value from a diverging flight would be worse "
                   "than none", ""]
     elif s.flight_loop == "drift":
-        def has_flex(flex: np.ndarray) -> bool:
-            return bool(flex[pl.FLEX_MODES] or flex[pl.FLEX_FILTER_STATES])
+        from reqtool.analyze.flex import has_flex
 
         # step 7 judges another loop when the flights leave out modes or filters it has
         other = (result.stability is not None and bool(result.stability.loops)

@@ -17,7 +17,7 @@ they were. The inputs' spreads and correlation factor come from
 A draw that puts a bounded input outside its physical range (``Parameter.bounds``: a
 negative delay or frequency, a mode damping of 1 or more, a notch wider than its frequency;
 ``dispersions.BOUNDS``; a vehicle coefficient or gain taken across its schema's range at a
-flown row, ``dispersions.table_offset_bounds``) is redrawn: the run's whole vector of
+row flown or judged, ``dispersions.table_offset_bounds``) is redrawn: the run's whole vector of
 inputs is drawn again from the stream (``REDRAW_STREAM``, k) for the k-th attempt,
 counter-based as above, until every input is inside (rejection sampling: the joint
 distribution truncated to the physical ranges, correlations kept inside them).

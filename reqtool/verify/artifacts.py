@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TypeVar
 
+from reqtool.analyze.stability_spec import StabilitySpec
 from reqtool.load.diagnostics import SourceError
 from reqtool.verify.analysis_cache import AnalysisCache, AnalysisRecord
 from reqtool.verify.baseline import input_fingerprint
@@ -101,6 +102,7 @@ class ArtifactStore:
         self.campaigns: dict[str, CampaignRecord] = {}
         self.evidence: dict[str, Evidence] = {}
         self.junit: dict[str, JUnitReport] = {}
+        self.stability_sections: dict[str, StabilitySpec | None] = {}
         self.failed: dict[str, SourceError] = {}
         self.ran = 0
         self.reused = 0
@@ -174,6 +176,17 @@ class ArtifactStore:
     def analysis(self, path: Path) -> AnalysisRecord:
         key = self.relative(path)
         return self._once(self.analyses, key, lambda: self._analysis(path, key))
+
+    def stability_section(self, path: Path) -> StabilitySpec | None:
+        """The analysis file's ``stability:`` section (None: none), read once per run."""
+        key = self.relative(path)
+
+        def read() -> StabilitySpec | None:
+            from reqtool.analyze.spec import load_spec
+
+            return load_spec(path, display=key)[0].stability
+
+        return self._once(self.stability_sections, key, read)
 
     def evidence_file(self, path: Path) -> Evidence:
         key = self.relative(path)

@@ -190,7 +190,7 @@ def _evaluate(req: AnyRequirement, link: VerificationLink, store: ArtifactStore,
                     f"runs); it gives e.g.: {', '.join((shown or campaign.names())[:6])}")
             _compare(req, link, outcome, link.result, value,
                      f"campaign of {link.artifact}, {campaign.runs} runs, seed {campaign.seed}")
-            _criteria_note(req, link, path, outcome)
+            _criteria_note(req, link, store, path, outcome)
             return
         no_value = record.steps.get(NO_VALUE_KEY)
         flown = link.result in FLOWN_RESULTS or link.result.startswith(FLOWN_LOAD_PREFIXES)
@@ -220,7 +220,7 @@ def _evaluate(req: AnyRequirement, link: VerificationLink, store: ArtifactStore,
                                  f"result '{link.result}'; use one of: "
                                  f"{', '.join(record.numeric_names())}")
         _compare(req, link, outcome, link.result, value, f"analysis {link.artifact}")
-        _criteria_note(req, link, path, outcome)
+        _criteria_note(req, link, store, path, outcome)
     elif path.suffix in EVIDENCE_SUFFIXES:
         evidence = store.evidence_file(path)
         outcome.inputs[evidence.file] = store.fingerprint(path)
@@ -239,21 +239,19 @@ def _evaluate(req: AnyRequirement, link: VerificationLink, store: ArtifactStore,
                             ".xml for a test)")
 
 
-def _criteria_note(req: AnyRequirement, link: VerificationLink, path: Path,
-                   outcome: LinkOutcome) -> None:
+def _criteria_note(req: AnyRequirement, link: VerificationLink, store: ArtifactStore,
+                   path: Path, outcome: LinkOutcome) -> None:
     """A margin requirement verified by an analysis whose own ``stability.criteria`` ask for
     another margin (they judge step 7's "criteria met" and size the actuator bandwidth it
     derives): said beside the verdict, so that two thresholds for one loop are not read as
     one, nor the derived bandwidth as sized for this requirement."""
     if not isinstance(req, StabilityMargin) or link.result is None:
         return
-    from reqtool.analyze.spec import load_spec
     from reqtool.analyze.stability_spec import StabilityCriteria
 
     if "disk" in link.result:  # the disk margins are reported, never judged by criteria
         return
-    spec, _ = load_spec(path, display=link.artifact)
-    section = spec.stability
+    section = store.stability_section(path)
     criteria = section.criteria if section is not None else StabilityCriteria()
     if "phase_margin" in link.result and req.phase_margin is not None:
         what, own, theirs, unit = ("phase", req.phase_margin.value,
