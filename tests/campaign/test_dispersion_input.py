@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import math
 import re
 from pathlib import Path
 from typing import Any
@@ -80,7 +81,7 @@ def test_a_spread_reaching_below_zero_is_redrawn_and_said(cli: Any, tmp_path: Pa
 
 
 @pytest.mark.parametrize(("name", "spread", "share"), [
-    ("mu_alpha", {"std": "60 %"}, 0.0478),  # Φ(-1/0.6)
+    ("mu_alpha", {"std": "60 %"}, 0.5 * math.erfc(1 / 0.6 / math.sqrt(2))),  # Φ(-1/0.6)
     ("Z_alpha", {"distribution": "uniform", "half_width": "150 %"}, 1 / 6),
 ])
 def test_a_table_factor_at_or_below_zero_is_redrawn_and_said(
@@ -104,7 +105,7 @@ def test_a_table_factor_at_or_below_zero_is_redrawn_and_said(
 
 @pytest.mark.parametrize(("name", "spread", "least", "share"), [
     # VLS-1's least flown μ_β is 7.1 1/s² (t = 10 s, the window's start): Φ(-7.1/5)
-    ("mu_beta", {"std": "5 1/s^2"}, 7.1, 0.0778),
+    ("mu_beta", {"std": "5 1/s^2"}, 7.1, 0.5 * math.erfc(7.1 / 5 / math.sqrt(2))),
     # its least flown Z_α is 1.7 m/s²/rad; uniform ±3: (3 - 1.7)/6
     ("Z_alpha", {"distribution": "uniform", "half_width": "3 m/s^2/rad"}, 1.7, 1.3 / 6),
 ])
@@ -160,7 +161,7 @@ def test_an_absolute_offset_is_bounded_over_step_7_s_rows_too(tmp_path: Path) ->
     assert plan.model.grid[:, pl.MU_BETA].min() == pytest.approx(7.1)  # the flights' least
     inputs = sample_inputs(plan, 0, 2000)
     assert inputs.shown["vehicle.mu_beta +"].min() > -2.0
-    share = 0.2525  # Φ(-2/3)
+    share = 0.5 * math.erfc(2 / 3 / math.sqrt(2))  # Φ(-2/3)
     assert inputs.redraws["vehicle.mu_beta"] / 2000 == pytest.approx(share / (1 - share),
                                                                     rel=0.2)
 
